@@ -82,8 +82,6 @@ def test_quaternion_round_trip_is_the_same_rotation(
     sign = 1.0 if sum(a * b for a, b in zip(unit, decoded.values, strict=True)) >= 0 else -1.0
     for sent, got in zip(unit, decoded.values, strict=True):
         assert abs(sign * got - sent) < 1e-4
-    # The largest component is sent positive: the decoded quaternion is canonical.
-    assert max(decoded.values, key=abs) >= 0.0
 
 
 @given(_unit_quaternions(), counters)
@@ -94,6 +92,8 @@ def test_quaternion_payload_reencodes_to_itself(
     decoded = decode(IMU_ORIENTATION.arbitration_id, payload)
     ordered = sorted(abs(c) for c in decoded.values)
     assume(ordered[-1] - ordered[-2] > 1e-3)  # a near tie may pick the other largest component
+    # The largest component is sent positive: the decoded quaternion is canonical.
+    assert max(decoded.values, key=abs) >= 0.0
     assert encode(IMU_ORIENTATION, decoded.values, counter)[0] == payload
 
 
