@@ -46,6 +46,8 @@ class StepTimingProblem:
         omega: LIP natural frequency ``sqrt(g / z_c)`` [1/s].
         remaining_time_bounds: ``(t_min, t_max)`` of the remaining single-support time [s].
         weights: ``(a1, a2)``, the CoP and the DCM-target weights [1/m^2].
+        remaining_time_nominal: the planned remaining single-support time [s]; only the
+            fixed-timing solver (eq. 5) needs it, the optimisers ignore it.
     """
 
     dcm: Vec2
@@ -56,6 +58,7 @@ class StepTimingProblem:
     omega: float
     remaining_time_bounds: tuple[float, float]
     weights: tuple[float, float] = (1.0, 1.0)
+    remaining_time_nominal: float | None = None
 
     def validate(self) -> None:
         """Raise :class:`ProblemError` naming the first bad field."""
@@ -82,6 +85,16 @@ class StepTimingProblem:
         _check_vec("weights", self.weights)
         if self.weights[0] < 0.0 or self.weights[1] < 0.0 or sum(self.weights) <= 0.0:
             raise ProblemError("weights: must be >= 0 and not both 0")
+        nominal = self.remaining_time_nominal
+        if nominal is not None and (
+            isinstance(nominal, bool)
+            or not isinstance(nominal, (int, float))
+            or not math.isfinite(nominal)
+            or nominal < 0.0
+        ):
+            raise ProblemError(
+                f"remaining_time_nominal: must be a finite number >= 0, got {nominal!r}"
+            )
 
 
 @dataclass(frozen=True, slots=True)
@@ -110,6 +123,17 @@ def dcm_at_end(problem: StepTimingProblem, cop: Vec2, remaining_time: float) -> 
         sigma * problem.dcm[0] + (1.0 - sigma) * cop[0],
         sigma * problem.dcm[1] + (1.0 - sigma) * cop[1],
     )
+
+
+def sigma_bounds(problem: StepTimingProblem) -> tuple[float, float]:
+    """``(exp(omega t_min), exp(omega t_max))``, the bounds of ``sigma`` [-]."""
+    t_min, t_max = problem.remaining_time_bounds
+    return math.exp(problem.omega * t_min), math.exp(problem.omega * t_max)
+
+
+def remaining_time_of(problem: StepTimingProblem, sigma: float) -> float:
+    """``tau = ln(sigma) / omega`` [s], for ``sigma >= 1``."""
+    return math.log(sigma) / problem.omega
 
 
 def cost_of(problem: StepTimingProblem, cop: Vec2, dcm_end: Vec2) -> float:
