@@ -136,11 +136,11 @@ def test_fixed_hits_the_target_when_the_cop_fits() -> None:
 
 
 def test_fixed_clamps_the_cop_and_flags_a_missed_tolerance() -> None:
-    p = problem(dcm=(0.12, -0.02), remaining_time_nominal=0.1, dcm_tolerance=(0.01, 0.01))
+    p = problem(dcm=(0.25, -0.02), remaining_time_nominal=0.1, dcm_tolerance=(0.01, 0.01))
     s = solve_fixed(p)
     assert s.cop[0] == BOX[0][1]
     assert s.status is SolutionStatus.INFEASIBLE
-    loose = solve_fixed(problem(dcm=(0.12, -0.02), remaining_time_nominal=0.1))
+    loose = solve_fixed(problem(dcm=(0.25, -0.02), remaining_time_nominal=0.1))
     assert loose.status is SolutionStatus.CLAMPED
 
 
