@@ -1,0 +1,1 @@
+"""Control-table data files (one TOML per model family), read with ``importlib.resources``."""
