@@ -1,0 +1,64 @@
+"""CRC-16: check value, the two-byte table against the bit-wise definition and the SDK."""
+
+from __future__ import annotations
+
+import numpy as np
+from dynamixel_sdk import Protocol2PacketHandler
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from protocol.dxl.crc import BYTE_TABLE, crc16, crc16_bytewise
+
+
+def crc_bitwise(data: bytes, crc: int = 0) -> int:
+    """The definition: poly 0x8005, MSB first, no reflection, no final XOR."""
+    for byte in data:
+        crc ^= byte << 8
+        for _ in range(8):
+            crc = ((crc << 1) ^ 0x8005) if crc & 0x8000 else crc << 1
+            crc &= 0xFFFF
+    return crc
+
+
+def test_check_value() -> None:
+    assert crc16(b"123456789") == 0xFEE8
+    assert crc16_bytewise(b"123456789") == 0xFEE8
+    assert crc_bitwise(b"123456789") == 0xFEE8
+
+
+def test_byte_table_is_the_sdk_table() -> None:
+    sdk = Protocol2PacketHandler()
+    for i in range(256):
+        assert BYTE_TABLE[i] == sdk.updateCRC(0, [i], 1)  # one byte through a zero register
+    assert (BYTE_TABLE[1], BYTE_TABLE[255]) == (0x8005, 0x0202)
+
+
+def test_empty_and_odd_lengths() -> None:
+    assert crc16(b"") == 0
+    assert crc16(b"abc", 1, 1, crc=0x1234) == 0x1234
+    for n in range(1, 9):
+        data = bytes(range(200, 200 + n))
+        assert crc16(data) == crc_bitwise(data)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.binary(max_size=300), st.integers(0, 0xFFFF), st.data())
+def test_matches_definition_and_sdk_with_slices(
+    data: bytes, init: int, draw: st.DataObject
+) -> None:
+    start = draw.draw(st.integers(0, len(data)))
+    end = draw.draw(st.integers(start, len(data)))
+    expected = crc_bitwise(data[start:end], init)
+    assert crc16(data, start, end, init) == expected
+    assert crc16(bytearray(data), start, end, init) == expected
+    assert crc16(memoryview(data)[start:end], crc=init) == expected
+    assert crc16(np.frombuffer(data, dtype=np.uint8), start, end, init) == expected
+    assert Protocol2PacketHandler().updateCRC(init, list(data[start:end]), end - start) == expected
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.binary(max_size=100), st.binary(max_size=100))
+def test_continuation(a: bytes, b: bytes) -> None:
+    # No final XOR: the register after ``a`` continues into ``b`` (running Fast-reply CRCs).
+    assert crc16(b, crc=crc16(a)) == crc16(a + b)
+    assert crc16(a + b, len(a), crc=crc16(a)) == crc16(a + b)
