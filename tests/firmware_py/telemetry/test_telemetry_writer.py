@@ -1,0 +1,62 @@
+"""The telemetry stage copies the cycle's state into the record and the record into the ring."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from firmware_py.runtime.clock import CycleTiming
+from firmware_py.runtime.fault_monitor import JointLimits
+from firmware_py.runtime.safety import Safety
+from firmware_py.runtime.state import JointCommand, RobotState
+from firmware_py.telemetry.errors import TelemetryError
+from firmware_py.telemetry.ring import Ring
+from firmware_py.telemetry.writer import RingTelemetry
+from protocol.telemetry import TelemetrySchema, TimeBase, decode
+from protocol.telemetry.codes import CommandMode, RuntimeState, SafetyEvent, SupportPhase
+
+
+def test_record_carries_the_cycle() -> None:
+    schema = TelemetrySchema(20, 3)
+    telemetry = RingTelemetry(schema, TimeBase.MONOTONIC, slot_count=4)
+    robot = RobotState.create(20, 3)
+    robot.joints.position_rad[:] = np.linspace(-1, 1, 20)
+    robot.joints.error_flags[5] = 0x21
+    robot.chains.timeouts[2] = 7
+    robot.sensors.imu.quaternion_wxyz[:] = (0.5, 0.5, 0.5, 0.5)
+    robot.estimate.dcm_in_world_m[:] = (0.1, -0.02)
+    robot.estimate.push_count = 2
+    robot.plan.support_phase = SupportPhase.LEFT
+    robot.plan.remaining_step_time_s = 0.31
+    command = JointCommand.create(20)
+    command.goal_current_a.fill(1.5)
+    command.mode = CommandMode.CURRENT
+    timing = CycleTiming()
+    timing.cycle, timing.wake_ns, timing.slack_ns, timing.overruns = 41, 10**12, -5, 3
+    safety = Safety(JointLimits.uniform(20))
+    safety.state = RuntimeState.WALK
+    safety.fault_event = SafetyEvent.FALL
+    telemetry.publish(robot, command, timing, safety, compute_ns=1234)
+
+    out = bytearray(schema.record_size)
+    assert telemetry.ring.pop_into(out)
+    d = decode(schema, out)
+    assert (d["cycle"], d["time_ns"], d["time_base"]) == (41, 10**12, TimeBase.MONOTONIC)
+    np.testing.assert_array_equal(d["joint_position_rad"], robot.joints.position_rad)
+    assert d["joint_error_flags"][5] == 0x21 and d["chain_timeouts"].tolist() == [0, 0, 7]
+    assert d["imu_quaternion_wxyz"].tolist() == [0.5] * 4
+    assert d["dcm_in_world_m"].tolist() == [0.1, -0.02]
+    assert d["joint_goal_current_a"].tolist() == [1.5] * 20
+    assert (d["runtime_state"], d["command_mode"]) == (RuntimeState.WALK, CommandMode.CURRENT)
+    assert (d["timing_slack_ns"], d["timing_overruns"], d["timing_compute_ns"]) == (-5, 3, 1234)
+    assert d["safety_fault_event"] == SafetyEvent.FALL and d["push_count"] == 2
+    assert d["plan_support_phase"] == SupportPhase.LEFT
+    assert d["plan_remaining_step_time_s"] == 0.31
+
+
+def test_schema_and_state_must_agree() -> None:
+    telemetry = RingTelemetry(TelemetrySchema(12, 2), TimeBase.SIM)
+    with pytest.raises(TelemetryError, match="12 joints"):
+        telemetry.bind(RobotState.create(20, 2), JointCommand.create(20))
+    with pytest.raises(TelemetryError, match="slots"):
+        RingTelemetry(TelemetrySchema(12, 2), TimeBase.SIM, Ring(10, 4))
