@@ -32,7 +32,6 @@ import math
 from firmware_py.step_timing.inner import (
     AxisData,
     cost_and_slope,
-    cost_at,
     feasible_interval,
     solution_at,
 )
@@ -46,7 +45,7 @@ _TIE_REL = 1e-12
 
 # Slope evaluations of the final secant search, and its relative stopping width in c.
 _POLISH_STEPS = 16
-_POLISH_XTOL = 1e-10
+_POLISH_XTOL = 1e-7
 
 _OPTIMAL = SolutionStatus.OPTIMAL
 _CLAMPED = SolutionStatus.CLAMPED
@@ -67,16 +66,7 @@ def solve_analytic(problem: StepTimingProblem) -> StepTimingSolution:
     a_y = u0_y - xi_y
     b_x = xs_x - xi_x
     b_y = xs_y - xi_y
-    m_xx = a1 * a_x * a_x + a2 * b_x * b_x
-    m_yy = a1 * a_y * a_y + a2 * b_y * b_y
-    m_2xy = 2.0 * (a1 * a_x * a_y + a2 * b_x * b_y)
-    m_h = m_xx - m_yy
-    if abs(m_h) + abs(m_2xy) > _TIE_REL * (m_xx + m_yy):
-        theta = 0.5 * math.atan2(m_2xy, m_h)
-        d_x = math.cos(theta)
-        d_y = math.sin(theta)
-    else:
-        d_x, d_y = tied_direction(a_x, a_y, b_x, b_y)
+    d_x, d_y = fit_direction(a_x, a_y, b_x, b_y, a1, a2)
     s_u = d_x * a_x + d_y * a_y
     s_xi = d_x * b_x + d_y * b_y
     c_line = -s_xi / s_u if s_u * s_xi < 0.0 else -1.0
@@ -99,6 +89,23 @@ def solve_analytic(problem: StepTimingProblem) -> StepTimingSolution:
                     status=_OPTIMAL,
                 )
     return _repair(problem, c_line, s_u, s_xi, d_x, d_y, c_lo, c_hi)
+
+
+def fit_direction(
+    a_x: float, a_y: float, b_x: float, b_y: float, a1: float, a2: float
+) -> tuple[float, float]:
+    """The unit direction of ``l``: the principal axis of ``M = a1 a a^T + a2 b b^T``.
+
+    ``a = u0 - xi`` and ``b = xi_T* - xi`` [m]; ``theta = atan2(2 M_xy, M_xx - M_yy) / 2``.
+    """
+    m_xx = a1 * a_x * a_x + a2 * b_x * b_x
+    m_yy = a1 * a_y * a_y + a2 * b_y * b_y
+    m_2xy = 2.0 * (a1 * a_x * a_y + a2 * b_x * b_y)
+    m_h = m_xx - m_yy
+    if abs(m_h) + abs(m_2xy) > _TIE_REL * (m_xx + m_yy):
+        theta = 0.5 * math.atan2(m_2xy, m_h)
+        return math.cos(theta), math.sin(theta)
+    return tied_direction(a_x, a_y, b_x, b_y)
 
 
 def tied_direction(a_x: float, a_y: float, b_x: float, b_y: float) -> tuple[float, float]:
@@ -136,20 +143,13 @@ def _repair(
         c = min_violation_c(c_lo, c_hi, ax, ay, a1, a2)
         return solution_at(problem, c, ax, ay, _INFEASIBLE, c_bounds)
     best_c = f_lo
-    best_j = cost_at(f_lo, ax, ay, a1, a2)
     if f_hi > f_lo:
-        j = cost_at(f_hi, ax, ay, a1, a2)
-        if j < best_j:
-            best_c, best_j = f_hi, j
+        candidates = [f_lo, f_hi]
         if c_line >= 0.0:
             for c in (c_line, _along_line_c(s_u, s_xi, d_x, d_y, ax, ay)):
-                if c < 0.0:
-                    continue
-                c = f_lo if c < f_lo else (f_hi if c > f_hi else c)
-                j = cost_at(c, ax, ay, a1, a2)
-                if j < best_j:
-                    best_c, best_j = c, j
-        best_c = _polish(best_c, best_j, f_lo, f_hi, ax, ay, a1, a2)
+                if c >= 0.0:
+                    candidates.append(f_lo if c < f_lo else (f_hi if c > f_hi else c))
+        best_c = _polish(candidates, ax, ay, a1, a2)
     return solution_at(problem, best_c, ax, ay, _CLAMPED, c_bounds)
 
 
@@ -178,37 +178,27 @@ def _along_line_c(
     return -s_xi / t
 
 
-def _polish(
-    c: float,
-    j: float,
-    f_lo: float,
-    f_hi: float,
-    ax: AxisData,
-    ay: AxisData,
-    a1: float,
-    a2: float,
-) -> float:
-    """Improve the best candidate ``c`` by a bracketed secant search on ``dJ*/dc``.
+def _polish(candidates: list[float], ax: AxisData, ay: AxisData, a1: float, a2: float) -> float:
+    """The best candidate timing, improved by a root search on ``dJ*/dc`` next to it.
 
     ``J*`` is C1 except where the binding end of an axis's interval switches from the box to
-    the tolerance, and in practice unimodal, so a sign change of the slope brackets the
-    minimum. Illinois regula falsi keeps the bracket; at most ``_POLISH_STEPS`` slope
-    evaluations keep it O(1). The result is kept only if it lowers the cost.
+    the tolerance, and in practice unimodal: the nearest candidate on the descent side whose
+    slope has the opposite sign brackets a local minimum. A fixed number of slope evaluations
+    (``_POLISH_STEPS``) keeps it O(1); the result is kept only if it lowers the cost.
     """
-    _j, g0 = cost_and_slope(c, ax, ay, a1, a2)
-    if g0 == 0.0 or (g0 > 0.0 and c <= f_lo) or (g0 < 0.0 and c >= f_hi):
-        return c
+    points = sorted((c, *cost_and_slope(c, ax, ay, a1, a2)) for c in candidates)
+    best = min(range(len(points)), key=lambda k: points[k][1])
+    c0, j0, g0 = points[best]
     if g0 < 0.0:
-        left, g_left = c, g0
-        right = f_hi
-        _j, g_right = cost_and_slope(right, ax, ay, a1, a2)
-        if g_right <= 0.0:
-            return c
+        right = next((p for p in points[best + 1 :] if p[2] > 0.0), None)
+        if right is None:
+            return c0
+        x, jx = slope_root(c0, g0, right[0], right[2], ax, ay, a1, a2, _POLISH_STEPS, _POLISH_XTOL)
+    elif g0 > 0.0:
+        left = next((p for p in reversed(points[:best]) if p[2] < 0.0), None)
+        if left is None:
+            return c0
+        x, jx = slope_root(left[0], left[2], c0, g0, ax, ay, a1, a2, _POLISH_STEPS, _POLISH_XTOL)
     else:
-        right, g_right = c, g0
-        left = f_lo
-        _j, g_left = cost_and_slope(left, ax, ay, a1, a2)
-        if g_left >= 0.0:
-            return c
-    x, jx = slope_root(left, g_left, right, g_right, ax, ay, a1, a2, _POLISH_STEPS, _POLISH_XTOL)
-    return x if jx < j else c
+        return c0
+    return x if jx < j0 else c0

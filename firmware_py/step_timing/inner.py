@@ -27,6 +27,8 @@ from firmware_py.step_timing.problem import SolutionStatus, StepTimingProblem, S
 AxisData = tuple[float, float, float, float, float, float]
 
 _INF = math.inf
+_EPS = 2.220446049250313e-16
+_TOUCH_ULPS = 16.0  # an empty interval narrower than this many ulps counts as touching
 
 
 def axes_of(problem: StepTimingProblem) -> tuple[AxisData, AxisData]:
@@ -116,15 +118,21 @@ def axis_cost_slope(c: float, axis: AxisData, a1: float, a2: float) -> tuple[flo
             on_tolerance = hi_e == t_hi
         else:
             u = stat
-    elif t_hi < lo:
-        # Empty only by rounding at an end of the feasible interval, where the tolerance end
-        # t_hi meets lo: the CoP follows t_hi into the interval unless the stationary point
-        # lies below the box.
-        u = lo
-        on_tolerance = stat > lo
     else:
-        u = hi
-        on_tolerance = stat < hi
+        # Empty: this c cannot meet the tolerance and the CoP sits at the box end nearest the
+        # tolerance interval. At an end of the feasible interval the two only touch, and
+        # rounding may leave them an ulp apart; there the slope into the feasible interval is
+        # the one of the CoP following the tolerance end, unless the stationary point lies
+        # outside the box.
+        touching = lo_e - hi_e <= _TOUCH_ULPS * _EPS * (
+            (abs(r) + tol) / c + abs(lo) + abs(hi)
+        )
+        if t_hi < lo:
+            u = lo
+            on_tolerance = touching and stat > lo
+        else:
+            u = hi
+            on_tolerance = touching and stat < hi
     du = u - u0
     e = d + c * (xi - u)
     slope = 2.0 * a1 * du * (xi - u) / c if on_tolerance else 2.0 * a2 * e * (xi - u)

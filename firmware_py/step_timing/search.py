@@ -2,13 +2,19 @@
 
 Comparing cost values pins a smooth minimum down only to ``sqrt(eps)`` in ``c``; a sign change
 of the analytic slope (:func:`~firmware_py.step_timing.inner.cost_and_slope`) pins it down to a
-few ulps. Illinois regula falsi keeps the bracket, so a jump of the slope at a kink ends the
-search at the kink, which is then the minimum.
+few ulps. The search is Brent's root finder (R. P. Brent, *Algorithms for Minimization without
+Derivatives*, 1973, ch. 4: inverse quadratic interpolation and secant steps, with bisection as
+the safeguard), so it keeps a bracket: a jump of the slope at a kink ends the search at the kink,
+which is then the minimum.
 """
 
 from __future__ import annotations
 
+import math
+
 from firmware_py.step_timing.inner import AxisData, cost_and_slope
+
+_EPS = 2.220446049250313e-16
 
 
 def slope_root(
@@ -26,32 +32,49 @@ def slope_root(
     """The best ``(c, J*(c))`` met while bracketing a root of the slope in ``[left, right]``.
 
     Requires ``g_left < 0 < g_right``. Stops after ``steps`` slope evaluations, at a zero slope,
-    or when the bracket is narrower than ``xtol * right``.
+    or when the bracket is narrower than about ``xtol * |c|``.
     """
+    a, fa = left, g_left
+    b, fb = right, g_right
+    c, fc = a, fa
+    d = e = b - a
     best_c = left
-    best_j = float("inf")
-    side = 0
+    best_j = math.inf
     for _ in range(steps):
-        x = right - g_right * (right - left) / (g_right - g_left)
-        if not left < x < right:
-            x = 0.5 * (left + right)
-            if not left < x < right:
-                break
-        jx, gx = cost_and_slope(x, ax, ay, a1, a2)
-        if jx < best_j:
-            best_c, best_j = x, jx
-        if gx > 0.0:
-            right, g_right = x, gx
-            if side == 1:
-                g_left *= 0.5
-            side = 1
-        elif gx < 0.0:
-            left, g_left = x, gx
-            if side == -1:
-                g_right *= 0.5
-            side = -1
+        if (fb > 0.0) == (fc > 0.0):
+            c, fc = a, fa
+            d = e = b - a
+        if abs(fc) < abs(fb):
+            a, fa = b, fb
+            b, fb = c, fc
+            c, fc = a, fa
+        tol1 = 2.0 * _EPS * abs(b) + 0.5 * xtol * abs(b)
+        xm = 0.5 * (c - b)
+        if abs(xm) <= tol1 or fb == 0.0:
+            break
+        if abs(e) >= tol1 and abs(fa) > abs(fb):
+            s = fb / fa
+            if a == c:
+                p = 2.0 * xm * s
+                q = 1.0 - s
+            else:
+                q = fa / fc
+                r = fb / fc
+                p = s * (2.0 * xm * q * (q - r) - (b - a) * (r - 1.0))
+                q = (q - 1.0) * (r - 1.0) * (s - 1.0)
+            if p > 0.0:
+                q = -q
+            p = abs(p)
+            if 2.0 * p < min(3.0 * xm * q - abs(tol1 * q), abs(e * q)):
+                e = d
+                d = p / q
+            else:
+                d = e = xm
         else:
-            break
-        if right - left <= xtol * right:
-            break
+            d = e = xm
+        a, fa = b, fb
+        b += d if abs(d) > tol1 else math.copysign(tol1, xm)
+        jb, fb = cost_and_slope(b, ax, ay, a1, a2)
+        if jb < best_j:
+            best_c, best_j = b, jb
     return best_c, best_j

@@ -168,3 +168,142 @@ def test_fixed_clamps_the_nominal_time_into_the_bounds() -> None:
 def test_fixed_without_nominal_time_names_the_field() -> None:
     with pytest.raises(ProblemError, match="remaining_time_nominal"):
         solve_fixed(problem(remaining_time_nominal=None))
+
+
+# --- degenerate cases of walking.md §4.2: each has a defined, finite answer -----------------
+
+
+@pytest.mark.parametrize("solve", SOLVERS)
+def test_dcm_on_nominal_cop_takes_the_longest_step(solve: Solver) -> None:
+    # a = 0: s_u = 0 and the line-fit sigma is infinite; J*(sigma) decreases, so sigma_max.
+    p = problem(dcm=(0.0, 0.0))
+    s = solve(p)
+    assert_feasible(p, s)
+    assert s.remaining_time == 0.7
+    assert s.status is SolutionStatus.CLAMPED
+
+
+@pytest.mark.parametrize("solve", SOLVERS)
+def test_dcm_on_target_takes_the_shortest_step(solve: Solver) -> None:
+    # b = 0: sigma -> 1, raised to the lower bound; with t_min = 0 it steps now at zero cost.
+    p = problem(dcm=(0.05, -0.03), dcm_target=(0.05, -0.03))
+    s = solve(p)
+    assert_feasible(p, s)
+    assert s.remaining_time == 0.05
+    now = problem(dcm=(0.05, -0.03), dcm_target=(0.05, -0.03), remaining_time_bounds=(0.0, 0.5))
+    s = solve(now)
+    assert_feasible(now, s)
+    assert s.remaining_time == 0.0
+    assert s.cost == 0.0
+
+
+def test_same_side_case_falls_back_to_a_bound_and_matches_exact() -> None:
+    # a.b > 0 (DCM pushed behind the nominal CoP): no line-fit answer, optimum at a bound.
+    p = problem(dcm=(-0.05, 0.0))
+    a, e = solve_analytic(p), solve_exact(p)
+    assert a.status is SolutionStatus.CLAMPED
+    assert_feasible(p, a)
+    assert a.remaining_time in p.remaining_time_bounds
+    assert relative_gap(a, e) <= 1e-9
+
+
+def test_tied_eigenvalues_use_the_bisector() -> None:
+    # a = (0.05, 0) and b = (0, 0.05) with equal weights: M is isotropic, J* is flat.
+    p = problem(dcm=(0.0, 0.0), cop_nominal=(0.05, 0.0), dcm_target=(0.0, 0.05))
+    a, e = solve_analytic(p), solve_exact(p)
+    assert a.status is SolutionStatus.OPTIMAL
+    # Bisector (1, -1)/sqrt(2): s_u = -s_xi, so sigma = 2.
+    assert a.remaining_time == pytest.approx(math.log(2.0) / OMEGA)
+    assert a.cop == pytest.approx((0.025, -0.025))
+    assert a.cost == pytest.approx(e.cost, rel=1e-12)
+
+
+@pytest.mark.parametrize("solve", SOLVERS)
+@pytest.mark.parametrize("t", [0.0, 0.2])
+def test_collapsed_time_interval_forces_the_time(solve: Solver, t: float) -> None:
+    p = problem(remaining_time_bounds=(t, t))
+    s = solve(p)
+    assert_feasible(p, s)
+    assert s.remaining_time == t
+    assert s.cost == pytest.approx(solve_exact(p).cost, rel=1e-12)
+
+
+@pytest.mark.parametrize("solve", SOLVERS)
+@pytest.mark.parametrize("weights", [(0.0, 1.0), (1.0, 0.0), (1e-9, 1.0), (1.0, 1e-9)])
+def test_extreme_weights_stay_finite_and_feasible(
+    solve: Solver, weights: tuple[float, float]
+) -> None:
+    for dcm in ((0.03, -0.02), (0.2, 0.1), (-0.1, 0.05), (0.0, 0.0)):
+        p = problem(dcm=dcm, weights=weights, dcm_tolerance=(0.08, 0.04))
+        s = solve(p)
+        assert_feasible(p, s)
+        assert relative_gap(solve_analytic(p), solve_exact(p)) <= 0.05
+
+
+@pytest.mark.parametrize("solve", SOLVERS)
+def test_unreachable_tolerance_is_flagged_with_the_minimum_violation(solve: Solver) -> None:
+    p = problem(dcm=(0.5, 0.3), dcm_tolerance=(0.08, 0.04))
+    s = solve(p)
+    assert s.status is SolutionStatus.INFEASIBLE
+    assert_feasible(p, s)  # box, time and dynamics still hold
+    # Minimum violation: the DCM runs away from the target, so step as early as possible with
+    # the CoP at the box corner nearest the DCM.
+    assert s.remaining_time == 0.05
+    assert s.cop == (0.09, 0.045)
+    assert solve_analytic(p) == solve_exact(p)
+
+
+def test_zero_tolerance_meets_the_target_exactly() -> None:
+    p = problem(dcm_tolerance=(0.0, 0.0))
+    for solve in SOLVERS:
+        s = solve(p)
+        assert s.status is SolutionStatus.CLAMPED
+        assert s.dcm_end == pytest.approx(p.dcm_target, abs=1e-12)
+
+
+# --- symmetry and the paper's qualitative result ---------------------------------------------
+
+
+def mirrored(p: StepTimingProblem) -> StepTimingProblem:
+    (lo_x, hi_x), (lo_y, hi_y) = p.cop_bounds
+    return problem(
+        dcm=(p.dcm[0], -p.dcm[1]),
+        cop_nominal=(p.cop_nominal[0], -p.cop_nominal[1]),
+        cop_bounds=((lo_x, hi_x), (-hi_y, -lo_y)),
+        dcm_target=(p.dcm_target[0], -p.dcm_target[1]),
+        dcm_tolerance=p.dcm_tolerance,
+        remaining_time_bounds=p.remaining_time_bounds,
+        weights=p.weights,
+    )
+
+
+@pytest.mark.parametrize("solve", SOLVERS)
+def test_mirroring_y_mirrors_the_solution(solve: Solver) -> None:
+    from firmware_py.step_timing.cases import random_push_problems
+
+    for p in random_push_problems(150, seed=7):
+        s, m = solve(p), solve(mirrored(p))
+        assert m.status is s.status
+        assert m.remaining_time == pytest.approx(s.remaining_time, rel=1e-9, abs=1e-12)
+        assert m.cop == pytest.approx((s.cop[0], -s.cop[1]), abs=1e-9)
+        assert m.dcm_end == pytest.approx((s.dcm_end[0], -s.dcm_end[1]), abs=1e-9)
+        assert m.cost == pytest.approx(s.cost, rel=1e-9, abs=1e-15)
+
+
+@pytest.mark.parametrize("solve", SOLVERS)
+@pytest.mark.parametrize("time_in_step", [0.1, 0.3, 0.45])
+@pytest.mark.parametrize("force_n", [50.0, 100.0])
+def test_forward_push_shortens_and_backward_push_lengthens_the_step(
+    solve: Solver, time_in_step: float, force_n: float
+) -> None:
+    from firmware_py.step_timing.cases import PushCaseConfig, push_problem
+
+    config = PushCaseConfig()
+    nominal = config.single_support_s - time_in_step
+    for left in (True, False):
+        calm = solve(push_problem(config, left, time_in_step, 0.0, 0.0))
+        assert calm.remaining_time == pytest.approx(nominal, rel=1e-6)
+        forward = solve(push_problem(config, left, time_in_step, force_n, 0.0))
+        backward = solve(push_problem(config, left, time_in_step, force_n, math.pi))
+        assert forward.remaining_time < nominal - 1e-3
+        assert backward.remaining_time > nominal + 1e-3

@@ -1,0 +1,1 @@
+"""Benchmark libraries behind the strider bench commands."""

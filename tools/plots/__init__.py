@@ -1,0 +1,1 @@
+"""Matplotlib figures (Agg backend, PNG) behind the strider commands."""
