@@ -135,14 +135,14 @@ def _check(layout: FrameLayout, data: Payload, reserved: int) -> tuple[int, int,
             data=data,
             offset=STATUS_OFFSET,
         )
-    for index, raw in enumerate((x, y, z)):
-        if raw == RAW_INVALID:
-            raise CanFrameError(
-                f"{layout.fields[index].name} is the invalid raw value -32768",
-                arbitration_id=aid,
-                data=data,
-                offset=layout.fields[index].offset,
-            )
+    if x == RAW_INVALID or y == RAW_INVALID or z == RAW_INVALID:
+        index = (x, y, z).index(RAW_INVALID)
+        raise CanFrameError(
+            f"{layout.fields[index].name} is the invalid raw value -32768",
+            arbitration_id=aid,
+            data=data,
+            offset=layout.fields[index].offset,
+        )
     return x, y, z, status
 
 
