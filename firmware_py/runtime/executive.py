@@ -15,9 +15,10 @@ The tick, in this order, every cycle (:data:`TICK_SEQUENCE`):
 
 The cycle boundary (:meth:`Executive.tick`) is the only place that catches exceptions: any
 exception from a stage sends the runtime to the safe state, and the safe command is written at
-once. :meth:`Executive.run` warms up with the collector on, then ``gc.collect(); gc.freeze();
-gc.disable()`` once, so no collection ever runs inside the steady loop; it ends when safety
-reaches OFF (after the torque-off command was written) or after ``max_cycles``.
+once (a ``KeyboardInterrupt`` there counts as an operator stop). :meth:`Executive.run` warms
+up with the collector on, then ``gc.collect(); gc.freeze(); gc.disable()`` once, so no
+collection ever runs inside the steady loop; it ends when safety reaches OFF (after the
+torque-off command was written) or after ``max_cycles``.
 """
 
 from __future__ import annotations
@@ -34,7 +35,7 @@ from firmware_py.runtime.controller import Controller
 from firmware_py.runtime.interfaces import BusMaster, Estimator, Planner, SensorReader, Telemetry
 from firmware_py.runtime.safety import Safety
 from firmware_py.runtime.state import JointCommand, RobotState
-from protocol.telemetry.codes import RuntimeState
+from protocol.telemetry.codes import RuntimeState, SafetyEvent
 
 TICK_SEQUENCE = (
     "bus_read",
@@ -117,7 +118,12 @@ class Executive:
                     gc.freeze()
                     gc.disable()
                     managed = True
-                self.tick(self.clock.wait_next())
+                try:
+                    timing = self.clock.wait_next()
+                except KeyboardInterrupt:  # Ctrl-C while waiting: stop from the next cycle
+                    self.safety.request_stop()
+                    continue
+                self.tick(timing)
                 ran += 1
                 if self.safety.state is RuntimeState.OFF:
                     break
@@ -133,7 +139,11 @@ class Executive:
         try:
             self._stages(timing)
         except Exception as exc:  # the one broad catch of the runtime (see DEVELOPING.md)
-            self._fail(exc, timing)
+            self.exceptions += 1
+            self.last_exception = f"cycle {timing.cycle}: {type(exc).__name__}: {exc}"
+            self._recover(timing, SafetyEvent.CYCLE_EXCEPTION)
+        except KeyboardInterrupt:  # Ctrl-C without install_stop_signals: still a clean stop
+            self._recover(timing, SafetyEvent.OPERATOR_STOP)
 
     def _stages(self, timing: CycleTiming) -> None:
         state = self.state
@@ -159,10 +169,9 @@ class Executive:
             compute_ns = self.clock.now_ns() - timing.wake_ns
             self.telemetry.publish(state, self.command, timing, self.safety, compute_ns)
 
-    def _fail(self, exc: Exception, timing: CycleTiming) -> None:
-        self.exceptions += 1
-        self.last_exception = f"cycle {timing.cycle}: {type(exc).__name__}: {exc}"
-        self.safety.on_exception(self.state, self.command)
+    def _recover(self, timing: CycleTiming, event: SafetyEvent) -> None:
+        """The cycle broke off: apply ``event`` and write the command safety allows, at once."""
+        self.safety.on_exception(self.state, self.command, event)
         try:
             self.bus.write(self.command, timing.cycle)
         except Exception as write_exc:  # still the boundary: retried next cycle

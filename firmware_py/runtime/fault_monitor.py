@@ -106,10 +106,40 @@ class FaultMonitor:
         """The highest-priority fault this cycle, or ``SafetyEvent.NONE``."""
         self._count_overrun(timing.overran)
         self._count_silence(robot.joints.missing)
+        if (
+            self._all_joints_fine(robot, command)
+            and self._upright(robot.sensors.imu.quaternion_wxyz)
+            and not self._stale(robot)
+            and self._overrun_sum < self.config.overrun_storm_count
+        ):
+            return SafetyEvent.NONE
+        return self._classify(robot, command)
+
+    def _all_joints_fine(self, robot: RobotState, command: JointCommand) -> bool:
+        """Every per-joint check at once, with one reduction (the common, fault-free path)."""
+        j = robot.joints
+        ok = self._ok
+        term = self._bad
+        np.isfinite(command.goal_current_a, out=ok)
+        np.equal(j.error_flags, 0, out=term)
+        np.logical_and(ok, term, out=ok)
+        np.less(self._silent, self.config.motor_silent_cycles, out=term)
+        np.logical_and(ok, term, out=ok)
+        np.greater_equal(j.position_rad, self.limits.lower_rad, out=term)
+        np.logical_and(ok, term, out=ok)
+        np.less_equal(j.position_rad, self.limits.upper_rad, out=term)
+        np.logical_and(ok, term, out=ok)
+        np.abs(j.current_a, out=self._abs)
+        np.less_equal(self._abs, self.limits.current_a, out=term)
+        np.logical_and(ok, term, out=ok)
+        return bool(ok.all())
+
+    def _classify(self, robot: RobotState, command: JointCommand) -> SafetyEvent:
+        """Which fault it is, in priority order, with the motor and bit involved."""
         j = robot.joints
         if self._first_bad_finite(command.goal_current_a):
             return self._found(SafetyEvent.NON_FINITE_COMMAND, robot, -1, NO_BIT)
-        if np.any(j.error_flags):
+        if j.error_flags.any():
             i = int(np.argmax(j.error_flags != 0))
             flags = int(j.error_flags[i])
             return self._found(

@@ -100,16 +100,21 @@ class Safety:
             self.handle(fault)
         self.shape(robot, command)
 
-    def on_exception(self, robot: RobotState, command: JointCommand) -> None:
-        """An exception reached the cycle boundary: CYCLE_EXCEPTION, and the command for it."""
-        self.handle(E.CYCLE_EXCEPTION)
+    def on_exception(
+        self, robot: RobotState, command: JointCommand, event: E = E.CYCLE_EXCEPTION
+    ) -> None:
+        """The cycle broke off (an exception, or an interrupt as OPERATOR_STOP): the event, then
+        the command for the resulting state."""
+        self.handle(event)
         self.shape(robot, command)
 
     def shape(self, robot: RobotState, command: JointCommand) -> None:
         """Overwrite ``command`` with what the current state allows."""
         goal = command.goal_current_a
         if self.state in _TORQUE_STATES:
-            np.clip(goal, self._negative_limit_a, self.limits.current_a, out=goal)
+            # minimum/maximum rather than clip: a third of the cost for 20 joints.
+            np.minimum(goal, self.limits.current_a, out=goal)
+            np.maximum(goal, self._negative_limit_a, out=goal)
             command.mode = CommandMode.CURRENT
             return
         if self.state is S.SAFE:
@@ -125,7 +130,8 @@ class Safety:
     def _damping(self, velocity_rad_s: np.ndarray, goal: np.ndarray) -> None:
         limit = self.config.damping_current_limit_a
         np.multiply(velocity_rad_s, -self.config.damping_gain_a_per_rad_s, out=goal)
-        np.clip(goal, -limit, limit, out=goal)
+        np.minimum(goal, limit, out=goal)
+        np.maximum(goal, -limit, out=goal)
         np.isfinite(goal, out=self._ok)
         np.logical_not(self._ok, out=self._bad)
         np.copyto(goal, 0.0, where=self._bad)

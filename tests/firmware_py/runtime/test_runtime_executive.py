@@ -105,6 +105,37 @@ def test_failed_bus_write_is_retried_with_the_safe_command() -> None:
     assert "safe write failed" in executive.last_exception
 
 
+def test_keyboard_interrupt_in_a_stage_is_an_operator_stop() -> None:
+    executive = make_executive(safety_config=SafetyConfig(damping_cycles=2))
+
+    def interrupted(state, command_out, dt_s: float) -> None:
+        command_out.goal_current_a.fill(0.25)
+        if state.cycle == 6:
+            raise KeyboardInterrupt
+
+    executive.controller.compute = interrupted
+    assert executive.run(max_cycles=100) == 9
+    assert modes(executive)[5:] == [(5, CURRENT), (6, DAMP), (7, DAMP), (8, OFF)]
+    assert executive.safety.fault_event is SafetyEvent.NONE and executive.exceptions == 0
+
+
+def test_keyboard_interrupt_while_waiting_stops_from_the_next_cycle() -> None:
+    executive = make_executive(safety_config=SafetyConfig(damping_cycles=2))
+    clock = executive.clock
+    wait_next = clock.wait_next
+    calls = [0]
+
+    def wait_or_interrupt():
+        calls[0] += 1
+        if calls[0] == 7:
+            raise KeyboardInterrupt
+        return wait_next()
+
+    clock.wait_next = wait_or_interrupt
+    assert executive.run(max_cycles=100) == 9
+    assert modes(executive)[5:] == [(5, CURRENT), (6, DAMP), (7, DAMP), (8, OFF)]
+
+
 @pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
 def test_stop_signal_means_operator_stop_then_damping_then_torque_off(signum: int) -> None:
     executive = make_executive(safety_config=SafetyConfig(damping_cycles=4))
