@@ -10,8 +10,10 @@ line) and queues the frames the host transmits. The server is also a ``can.BusAB
 sensor nodes send through it like through any bus: a frame becomes a ``tIIILDD..`` line while
 the host has the channel open and is dropped (counted) while it is closed, as by an adapter.
 
-Writes never block: lines wait in a bounded transmit buffer while the host is slow to read; a
-frame that does not fit is dropped and counted as an overrun (reported by ``F`` as bit 3).
+Writes never block: lines wait in a bounded transmit buffer (4 KiB, ~190 frames, ~50 ms at the
+default rates, like an adapter's FIFO) while the host is slow to read; a frame that does not fit
+is dropped and counted as an overrun (reported by ``F`` as bit 3), so a host that stalls gets
+fresh frames afterwards rather than a backlog.
 """
 
 from __future__ import annotations
@@ -49,7 +51,7 @@ class SlcanPtyServer(can.BusABC):
     def __init__(
         self,
         *,
-        tx_buffer_bytes: int = 65536,
+        tx_buffer_bytes: int = 4096,
         rx_queue_frames: int = 256,
         poll_interval_s: float = 0.05,
         version: str = "1013",

@@ -28,14 +28,16 @@ TICKS_PER_CYCLE = 5  # 1 kHz physics, 200 Hz control
 class Link:
     """Sensor nodes on one virtual bus, the reader on another bus of the same channel."""
 
-    def __init__(self, config: ReaderConfig | None = None, **suite: object) -> None:
+    def __init__(
+        self, config: ReaderConfig | None = None, left: ConstantWrench | None = None
+    ) -> None:
         channel = new_virtual_channel("test-reader")
         self.sim_bus = can.Bus(interface="virtual", channel=channel)
         self.reader = CanSensorReader(can.Bus(interface="virtual", channel=channel), config)
         self.sent: dict[int, bytes] = {}
         self.suite = SensorSuite(
             StillImu(),
-            suite.get("left", ConstantWrench()),  # type: ignore[arg-type]
+            left or ConstantWrench(),
             ConstantWrench((1.0, 2.0, 300.0), (0.5, -0.5, 0.1)),
             self.sim_bus,
             SensorSuiteConfig(seed=21),
@@ -133,7 +135,7 @@ def test_a_frozen_counter_is_discarded_and_goes_stale(link: Link) -> None:
     assert state.counter_jumps[6] == 0
 
 
-def test_malformed_foreign_and_saturated_frames(link: Link) -> None:
+def test_malformed_and_foreign_frames_are_counted(link: Link) -> None:
     reader, bus = link.reader, link.sim_bus
     head = struct.pack("<hhhB", 0, 0, 0, 0x80)  # reserved status bit set, CRC right
     payload = head + bytes([frame_crc(0x101, head)])
@@ -142,12 +144,22 @@ def test_malformed_foreign_and_saturated_frames(link: Link) -> None:
     bus.send(can.Message(arbitration_id=0x100, data=bytes(8), is_extended_id=True))
     assert reader.update(0) == 3
     state = reader.state
-    assert state.invalid_frames[1] == 1 and state.frames_received[1] == 1
+    assert state.invalid_frames.tolist() == [0, 1, 0, 0, 0, 0, 0]
+    assert state.frames_received.tolist() == [0, 1, 0, 0, 0, 0, 0]
     assert state.foreign_frames[0] == 2
-    link.suite.ft_left._source = ConstantWrench((0.0, 0.0, 9000.0))
-    link.cycles(1, first=1)
-    assert state.saturated[3] and state.saturated_frames[3] == 3
-    assert state.force_in_sensor_n[0][2] == pytest.approx(3276.7)
+    assert state.stale.all()  # nothing good arrived
+
+
+def test_saturated_frames_are_flagged() -> None:
+    link = Link(left=ConstantWrench((0.0, 0.0, 9000.0)))
+    try:
+        link.cycles(1, first=0)
+        state = link.reader.state
+        assert state.saturated.tolist() == [False, False, False, True, False, False, False]
+        assert state.saturated_frames[3] == 3
+        assert state.force_in_sensor_n[0][2] == pytest.approx(3276.7)
+    finally:
+        link.close()
 
 
 def test_one_drain_handles_at_most_its_budget() -> None:

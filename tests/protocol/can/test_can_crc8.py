@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from protocol.can.crc8 import CHECK, crc8, frame_crc
+
+# Seeded: the same examples every run (DEVELOPING.md: deterministic tests).
+SETTINGS = settings(derandomize=True, deadline=None)
 
 
 def test_check_value_of_the_catalogue() -> None:
@@ -30,12 +33,14 @@ def test_autosar_known_answers(hex_data: str, expected: int) -> None:
     assert crc8(bytes.fromhex(hex_data)) == expected
 
 
+@SETTINGS
 @given(st.integers(0, 0x7FF), st.binary(min_size=8, max_size=8))
 def test_frame_crc_covers_id_then_bytes_0_to_6(arbitration_id: int, payload: bytes) -> None:
     covered = bytes([arbitration_id & 0xFF, arbitration_id >> 8]) + payload[:7]
     assert frame_crc(arbitration_id, payload) == crc8(covered)
 
 
+@SETTINGS
 @given(
     st.integers(0, 0x7FF),
     st.binary(min_size=8, max_size=8),

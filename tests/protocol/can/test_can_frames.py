@@ -6,7 +6,7 @@ import math
 import struct
 
 import pytest
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from protocol.can import (
@@ -25,6 +25,9 @@ from protocol.can import (
 )
 from protocol.errors import ProtocolError
 
+# Seeded: the same examples every run (DEVELOPING.md: deterministic tests).
+SETTINGS = settings(derandomize=True, deadline=None)
+
 VECTOR_LAYOUTS = [layout for layout in LAYOUTS if layout.kind is FrameKind.VECTOR3]
 vector_layouts = st.sampled_from(VECTOR_LAYOUTS)
 counters = st.integers(0, 15)
@@ -41,6 +44,7 @@ def _frame(layout: FrameLayout, raws: tuple[int, int, int], status: int) -> byte
     return head + bytes([frame_crc(layout.arbitration_id, head)])
 
 
+@SETTINGS
 @given(st.data(), counters)
 def test_vector_round_trip_within_half_an_lsb(data: st.DataObject, counter: int) -> None:
     layout = data.draw(vector_layouts)
@@ -53,6 +57,7 @@ def test_vector_round_trip_within_half_an_lsb(data: st.DataObject, counter: int)
         assert abs(got - sent) <= 0.5 * field.lsb * (1 + 1e-9)
 
 
+@SETTINGS
 @given(vector_layouts, st.tuples(*[st.integers(-32767, 32767)] * 3), counters)
 def test_every_valid_vector_payload_decodes_and_reencodes_to_itself(
     layout: FrameLayout, raws: tuple[int, int, int], counter: int
@@ -69,6 +74,7 @@ def _unit_quaternions() -> st.SearchStrategy[tuple[float, float, float, float]]:
     )
 
 
+@SETTINGS
 @given(_unit_quaternions(), counters)
 def test_quaternion_round_trip_is_the_same_rotation(
     q: tuple[float, float, float, float], counter: int
@@ -84,6 +90,7 @@ def test_quaternion_round_trip_is_the_same_rotation(
         assert abs(sign * got - sent) < 1e-4
 
 
+@SETTINGS
 @given(_unit_quaternions(), counters)
 def test_quaternion_payload_reencodes_to_itself(
     q: tuple[float, float, float, float], counter: int
@@ -144,6 +151,7 @@ def test_wrong_length_names_id_and_offset(length: int) -> None:
     assert isinstance(exc.value, ProtocolError)
 
 
+@SETTINGS
 @given(st.integers(0, 7), st.integers(1, 255))
 def test_any_corrupted_byte_is_a_crc_error_at_offset_7(offset: int, mask: int) -> None:
     data = bytearray(_good())

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from protocol.can.errors import SlcanError
 from protocol.can.slcan import LineSplitter, SlcanFrame, format_frame, parse_frame
+
+# Seeded: the same examples every run (DEVELOPING.md: deterministic tests).
+SETTINGS = settings(derandomize=True, deadline=None)
 
 
 @st.composite
@@ -19,6 +22,7 @@ def frames(draw: st.DrawFn) -> SlcanFrame:
     return SlcanFrame(arbitration_id, bytes(len(data)) if remote else data, extended, remote)
 
 
+@SETTINGS
 @given(frames())
 def test_format_then_parse_is_the_same_frame(frame: SlcanFrame) -> None:
     line = format_frame(frame)
