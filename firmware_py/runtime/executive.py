@@ -66,7 +66,11 @@ class ExecutiveConfig:
 
 
 class Executive:
-    """Runs the stages on the clock. ``state`` and ``command`` are preallocated and shared."""
+    """Runs the stages on the clock. ``state`` and ``command`` are preallocated and shared.
+
+    ``command`` (the goal currents the controller writes and the bus master sends) is made here
+    unless given, e.g. by :meth:`firmware_py.telemetry.writer.RingTelemetry.state_in_record`.
+    """
 
     def __init__(
         self,
@@ -80,6 +84,7 @@ class Executive:
         state: RobotState,
         telemetry: Telemetry | None = None,
         config: ExecutiveConfig | None = None,
+        command: JointCommand | None = None,
     ) -> None:
         self.config = config if config is not None else ExecutiveConfig()
         if self.config.plan_every_cycles < 1:
@@ -93,7 +98,12 @@ class Executive:
         self.safety = safety
         self.state = state
         self.telemetry = telemetry
-        self.command = JointCommand.create(state.joint_count)
+        self.command = command if command is not None else JointCommand.create(state.joint_count)
+        if self.command.goal_current_a.shape != (state.joint_count,):
+            raise FirmwareError(
+                f"command has {self.command.goal_current_a.shape[0]} goal currents "
+                f"for {state.joint_count} joints"
+            )
         self.dt_s = clock.period_ns / 1e9
         self.plans = 0
         self.exceptions = 0

@@ -4,7 +4,8 @@
 :class:`~protocol.telemetry.codec.TelemetryRecord`, looks every field's view up once, and per
 cycle only copies into those views (``np.copyto`` for arrays, ``view[0] = x`` for scalars) and
 pushes the record's bytes into the :class:`~firmware_py.telemetry.ring.Ring`. It never waits:
-a full ring drops by its policy.
+a full ring drops by its policy. With :meth:`RingTelemetry.state_in_record` the state's arrays
+are the record's own views, and no array is copied at all.
 """
 
 from __future__ import annotations
@@ -13,7 +14,17 @@ import numpy as np
 
 from firmware_py.runtime.clock import CycleTiming
 from firmware_py.runtime.safety import Safety
-from firmware_py.runtime.state import JointCommand, RobotState
+from firmware_py.runtime.state import (
+    ChainStatus,
+    EstimateState,
+    ForceTorqueState,
+    ImuState,
+    JointCommand,
+    JointState,
+    PlanState,
+    RobotState,
+    SensorState,
+)
 from firmware_py.telemetry.errors import TelemetryError
 from firmware_py.telemetry.ring import DropPolicy, Ring
 from protocol.telemetry.codec import TelemetryRecord
@@ -84,6 +95,59 @@ class RingTelemetry:
         v["safety_faulty_bit"][0] = safety.faulty_bit
         self.ring.push(self.record.buffer)
 
+    @property
+    def copied_fields(self) -> tuple[str, ...]:
+        """Array fields copied each cycle (none for a state made by :meth:`state_in_record`)."""
+        names = {id(view): name for name, view in self._v.items()}
+        return tuple(names[id(view)] for view, _ in self._arrays)
+
+    def state_in_record(
+        self, motor_ids: np.ndarray | None = None
+    ) -> tuple[RobotState, JointCommand]:
+        """A state and command whose arrays *are* the record's field views.
+
+        Stages writing this state write the telemetry record as they go, and :meth:`publish`
+        copies no array, only the scalars. Build the executive with both.
+        """
+        v = self._v
+        n = self.schema.joint_count
+        ids = np.arange(1, n + 1) if motor_ids is None else motor_ids
+        v["imu_quaternion_wxyz"][:] = (1.0, 0.0, 0.0, 0.0)
+        joints = JointState(
+            motor_id=np.asarray(ids, dtype=np.uint8).copy(),
+            position_rad=v["joint_position_rad"],
+            velocity_rad_s=v["joint_velocity_rad_s"],
+            current_a=v["joint_current_a"],
+            temperature_degc=v["joint_temperature_degc"],
+            error_flags=v["joint_error_flags"],
+            missing=v["joint_missing"],
+        )
+        chains = ChainStatus(
+            v["chain_round_trip_ns"], v["chain_errors"], v["chain_timeouts"], v["chain_alerts"]
+        )
+        sensors = SensorState(
+            ImuState(v["imu_gyro_rad_s"], v["imu_accel_m_s2"], v["imu_quaternion_wxyz"]),
+            ForceTorqueState(v["ft_left_force_n"], v["ft_left_torque_nm"]),
+            ForceTorqueState(v["ft_right_force_n"], v["ft_right_torque_nm"]),
+        )
+        estimate = EstimateState(
+            com_position_in_world_m=v["com_position_in_world_m"],
+            com_velocity_in_world_m_s=v["com_velocity_in_world_m_s"],
+            dcm_in_world_m=v["dcm_in_world_m"],
+            cop_measured_in_world_m=v["cop_measured_in_world_m"],
+            cop_left_in_world_m=v["cop_left_in_world_m"],
+            cop_right_in_world_m=v["cop_right_in_world_m"],
+        )
+        plan = PlanState(
+            dcm_desired_in_world_m=v["dcm_desired_in_world_m"],
+            cop_desired_in_world_m=v["cop_desired_in_world_m"],
+            next_foothold_in_world_m=v["next_foothold_in_world_m"],
+        )
+        state = RobotState(joints, chains, sensors, estimate, plan)
+        command = JointCommand(v["joint_goal_current_a"])
+        self.bind(state, command)
+        return state, command
+
     def bind(self, state: RobotState, command: JointCommand) -> None:
         """Pair each array field of the record with the state array it copies (done once)."""
         v = self._v
@@ -128,6 +192,7 @@ class RingTelemetry:
                     f"schema built for {self.schema.joint_count} joints, "
                     f"{self.schema.chain_count} chains"
                 )
-        self._arrays = tuple((v[name], source) for name, source in pairs)
+        # An array that already is the record's view (see state_in_record) needs no copy.
+        self._arrays = tuple((v[name], src) for name, src in pairs if src is not v[name])
         self._bound_state = state
         self._bound_command = command

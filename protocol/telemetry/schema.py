@@ -1,7 +1,9 @@
 """The versioned telemetry schema: a fixed little-endian layout built for a robot's counts.
 
 A :class:`TelemetrySchema` resolves the declared fields (:mod:`protocol.telemetry.fields`) for a
-number of joints and chains into byte offsets and a packed numpy structured dtype. Its
+number of joints and chains into byte offsets and a numpy structured dtype. Every field is
+naturally aligned (its offset a multiple of its element size; zero padding bytes between), so the
+runtime's in-place views are aligned arrays. Its
 :meth:`~TelemetrySchema.description` is the schema description record a host fetches to check
 the version and decode without this code.
 """
@@ -21,8 +23,26 @@ from protocol.telemetry.fields import BODY_FIELDS, HEADER_FIELDS, MAGIC, FieldSp
 SCHEMA_VERSION = 1
 """Bump on any change of the layout or of a code's meaning."""
 
-HEADER_DTYPE = np.dtype([(n, "<" + t) for n, t, _, _, _ in HEADER_FIELDS])
-"""The header alone: enough to read version, size and counts before knowing the layout."""
+RECORD_ALIGNMENT = 8
+"""Records are padded to a multiple of 8 bytes, so consecutive records stay aligned."""
+
+
+def _aligned(offset: int, type_: str) -> int:
+    """``offset`` rounded up to the element size of ``type_`` (natural alignment)."""
+    size = np.dtype(type_).itemsize
+    return -(-offset // size) * size
+
+
+def _structured(fields: tuple[Field, ...], itemsize: int) -> np.dtype:
+    """Little-endian structured dtype with the fields at their offsets."""
+    return np.dtype(
+        {
+            "names": [f.name for f in fields],
+            "formats": ["<" + f.type if f.count == 1 else f"({f.count},)<{f.type}" for f in fields],
+            "offsets": [f.offset for f in fields],
+            "itemsize": itemsize,
+        }
+    )
 
 
 class SchemaVersionError(ProtocolError):
@@ -73,32 +93,19 @@ class TelemetrySchema:
 
     @cached_property
     def fields(self) -> tuple[Field, ...]:
-        """Header then body fields, with resolved counts and offsets."""
-        out = []
-        offset = 0
-        for spec in HEADER_FIELDS + BODY_FIELDS:
-            field = self._resolve(spec, offset)
-            out.append(field)
-            offset += field.size
-        return tuple(out)
+        """Header then body fields, with resolved counts and naturally aligned offsets."""
+        return _resolve_all(HEADER_FIELDS + BODY_FIELDS, self.joint_count, self.chain_count)
 
     @cached_property
     def dtype(self) -> np.dtype:
-        """Packed little-endian structured dtype of one record."""
-        parts = []
-        for f in self.fields:
-            parts.append(
-                (f.name, "<" + f.type) if f.count == 1 else (f.name, "<" + f.type, (f.count,))
-            )
-        dtype = np.dtype(parts)
-        assert dtype.itemsize == self.record_size  # packed: no padding between fields
-        return dtype
+        """Little-endian structured dtype of one record (zero padding between fields)."""
+        return _structured(self.fields, self.record_size)
 
     @cached_property
     def record_size(self) -> int:
-        """Bytes per record."""
+        """Bytes per record, a multiple of :data:`RECORD_ALIGNMENT`."""
         last = self.fields[-1]
-        return last.offset + last.size
+        return -(-(last.offset + last.size) // RECORD_ALIGNMENT) * RECORD_ALIGNMENT
 
     def field(self, name: str) -> Field:
         """The field called ``name``; :class:`ConfigError` naming it if there is none."""
@@ -113,6 +120,7 @@ class TelemetrySchema:
             "schema": "strider.telemetry",
             "schema_version": self.version,
             "byte_order": "little",
+            "alignment": "natural: each field at a multiple of its element size, zero padding",
             "joint_count": self.joint_count,
             "chain_count": self.chain_count,
             "record_size": self.record_size,
@@ -164,12 +172,27 @@ class TelemetrySchema:
             )
         return schema
 
-    def _resolve(self, spec: FieldSpec, offset: int) -> Field:
-        name, type_, count, unit, description = spec
+
+def _resolve_all(
+    specs: tuple[FieldSpec, ...], joint_count: int, chain_count: int
+) -> tuple[Field, ...]:
+    """Counts substituted, each field at the next offset aligned to its element size."""
+    out = []
+    offset = 0
+    for name, type_, count, unit, description in specs:
         if count == "joints":
-            count = self.joint_count
+            count = joint_count
         elif count == "chains":
-            count = self.chain_count
+            count = chain_count
         if not isinstance(count, int) or count < 1:
             raise ConfigError(f"telemetry fields: {name}: bad count {count!r}")
-        return Field(name, type_, count, unit, description, offset)
+        offset = _aligned(offset, type_)
+        field = Field(name, type_, count, unit, description, offset)
+        out.append(field)
+        offset += field.size
+    return tuple(out)
+
+
+_HEADER = _resolve_all(HEADER_FIELDS, 1, 1)
+HEADER_DTYPE = _structured(_HEADER, _HEADER[-1].offset + _HEADER[-1].size)
+"""The header alone: enough to read version, size and counts before knowing the layout."""

@@ -147,11 +147,13 @@ def make_executive(
     safety_config: SafetyConfig | None = None,
     record_writes: bool = True,
     script: dict[int, SafetyEvent] | None = None,
+    state: RobotState | None = None,
+    command: JointCommand | None = None,
 ) -> Executive:
     """An executive on a SimClock with every stage faked."""
     log = log if log is not None else Log(enabled=False)
     safety = SpySafety(log, safety_config)
-    state = RobotState.create(JOINTS, CHAINS)
+    state = state if state is not None else RobotState.create(JOINTS, CHAINS)
     return Executive(
         clock=SimClock(),
         bus=FakeBus(log, record_writes),
@@ -163,4 +165,5 @@ def make_executive(
         state=state,
         telemetry=telemetry if telemetry is not None else FakeTelemetry(log),
         config=config if config is not None else ExecutiveConfig(warmup_cycles=0),
+        command=command,
     )

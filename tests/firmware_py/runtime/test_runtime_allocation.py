@@ -49,11 +49,16 @@ class SamplingBus(FakeBus):
                 self.gc_enabled_in_loop = gc.isenabled()
 
 
-@pytest.mark.parametrize("consumer", [False, True], ids=["ring-overwrites", "ring-drained"])
-def test_steady_state_does_not_allocate_and_never_collects(consumer: bool) -> None:
+@pytest.mark.parametrize(
+    ("consumer", "in_record"),
+    [(False, False), (True, False), (True, True)],
+    ids=["ring-overwrites", "ring-drained", "state-in-record"],
+)
+def test_steady_state_does_not_allocate_and_never_collects(consumer: bool, in_record: bool) -> None:
     schema = TelemetrySchema(JOINTS, CHAINS)
     ring = Ring(schema.record_size, 64, DropPolicy.OLDEST)
     telemetry = RingTelemetry(schema, TimeBase.SIM, ring)
+    state, command = telemetry.state_in_record() if in_record else (None, None)
     script = {
         1: SafetyEvent.OPERATOR_START,
         2: SafetyEvent.CHECKS_PASSED,
@@ -65,6 +70,8 @@ def test_steady_state_does_not_allocate_and_never_collects(consumer: bool) -> No
         config=ExecutiveConfig(warmup_cycles=WARMUP),
         record_writes=False,
         script=script,
+        state=state,
+        command=command,
     )
     bus = SamplingBus(ring if consumer else None)
     executive.bus = bus

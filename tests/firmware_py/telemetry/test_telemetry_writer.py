@@ -60,3 +60,31 @@ def test_schema_and_state_must_agree() -> None:
         telemetry.bind(RobotState.create(20, 2), JointCommand.create(20))
     with pytest.raises(TelemetryError, match="slots"):
         RingTelemetry(TelemetrySchema(12, 2), TimeBase.SIM, Ring(10, 4))
+
+
+def test_state_in_record_writes_telemetry_in_place() -> None:
+    schema = TelemetrySchema(20, 3)
+    telemetry = RingTelemetry(schema, TimeBase.SIM, slot_count=4)
+    state, command = telemetry.state_in_record(motor_ids=np.arange(101, 121))
+    assert telemetry.copied_fields == ()
+    assert state.sensors.imu.quaternion_wxyz.tolist() == [1.0, 0.0, 0.0, 0.0]
+    assert state.joints.motor_id[0] == 101 and state.joint_count == 20 and state.chain_count == 3
+    state.joints.velocity_rad_s[:] = 2.5  # a stage writing its state...
+    command.goal_current_a[7] = -1.0
+    state.estimate.cop_left_in_world_m[:] = (0.3, 0.1)
+    timing = CycleTiming()
+    timing.cycle = 3
+    telemetry.publish(state, command, timing, Safety(JointLimits.uniform(20)), 0)
+    out = bytearray(schema.record_size)
+    assert telemetry.ring.pop_into(out)
+    d = decode(schema, out)  # ...is in the record without any copy
+    assert d["joint_velocity_rad_s"].tolist() == [2.5] * 20
+    assert d["joint_goal_current_a"][7] == -1.0
+    assert d["cop_left_in_world_m"].tolist() == [0.3, 0.1]
+
+
+def test_a_separate_state_is_copied_field_by_field() -> None:
+    telemetry = RingTelemetry(TelemetrySchema(20, 3), TimeBase.SIM)
+    telemetry.bind(RobotState.create(20, 3), JointCommand.create(20))
+    assert "joint_position_rad" in telemetry.copied_fields
+    assert len(telemetry.copied_fields) == 27

@@ -44,21 +44,33 @@ def filled_record(schema: TelemetrySchema, seed: int = 3) -> tuple[TelemetryReco
     return record, values
 
 
-def test_layout_follows_the_counts() -> None:
+def test_layout_follows_the_counts_and_is_aligned() -> None:
     small = TelemetrySchema(joint_count=2, chain_count=1)
     big = TelemetrySchema(joint_count=20, chain_count=3)
     assert big.field("joint_position_rad").count == 20
     assert big.field("chain_timeouts").count == 3
-    per_joint = sum(
-        np.dtype(t).itemsize for _, t, c, _, _ in HEADER_FIELDS + BODY_FIELDS if c == "joints"
-    )
-    per_chain = sum(
-        np.dtype(t).itemsize for _, t, c, _, _ in HEADER_FIELDS + BODY_FIELDS if c == "chains"
-    )
-    assert big.record_size - small.record_size == 18 * per_joint + 2 * per_chain
-    assert big.dtype.itemsize == big.record_size  # packed, no padding
-    offsets = [f.offset for f in big.fields]
-    assert offsets == sorted(offsets) and offsets[0] == 0
+    assert small.field("joint_missing").count == 2
+    for schema in (small, big):
+        end = 0
+        for f in schema.fields:
+            assert f.offset >= end, f.name  # in order, no overlap
+            assert f.offset % np.dtype(f.type).itemsize == 0, f.name  # naturally aligned
+            end = f.offset + f.size
+        assert schema.record_size % 8 == 0 and 0 <= schema.record_size - end < 8
+        assert schema.dtype.itemsize == schema.record_size
+    assert [f.name for f in big.fields] == [spec[0] for spec in HEADER_FIELDS + BODY_FIELDS]
+    assert big.record_size > small.record_size
+    record = TelemetryRecord(big)
+    assert all(view.flags.aligned and view.flags.c_contiguous for view in record.views.values())
+
+
+def test_padding_stays_zero() -> None:
+    schema = TelemetrySchema()
+    record, _ = filled_record(schema)
+    used = np.zeros(schema.record_size, dtype=bool)
+    for f in schema.fields:
+        used[f.offset : f.offset + f.size] = True
+    assert not np.frombuffer(record.buffer, dtype=np.uint8)[~used].any()
 
 
 def test_header_is_stable_and_little_endian() -> None:
@@ -68,7 +80,7 @@ def test_header_is_stable_and_little_endian() -> None:
     data = bytes(record.buffer)
     assert data[:4] == b"STRT"
     assert int.from_bytes(data[4:6], "little") == SCHEMA_VERSION
-    assert int.from_bytes(data[6:10], "little") == schema.record_size
+    assert int.from_bytes(data[8:12], "little") == schema.record_size
     offset = schema.field("cycle").offset
     assert data[offset : offset + 8] == bytes([8, 7, 6, 5, 4, 3, 2, 1])
     header = peek_header(data)
