@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import gc
+import itertools
 import struct
 import sys
 from collections.abc import Callable
@@ -249,22 +250,29 @@ def test_decoder_arguments() -> None:
 
 
 def allocation_growth(work: Callable[[], object], calls: int) -> int:
-    """Growth of sys.getallocatedblocks() over ``calls`` calls, after warm-up, gc frozen."""
+    """Growth of sys.getallocatedblocks() over ``calls`` calls, after warm-up, gc frozen.
+
+    Counts land in a preallocated array and the loop yields None, so the measurement itself
+    keeps no new block alive.
+    """
     for _ in range(200):
         work()
+    counts = np.zeros(2, dtype=np.int64)
     gc.collect()
     gc.freeze()
     gc.disable()
     try:
         for _ in range(200):  # refill the free lists that gc.collect() emptied
             work()
-        before = sys.getallocatedblocks()
-        for _ in range(calls):
+        loop = itertools.repeat(None, calls)
+        counts[0] = sys.getallocatedblocks()
+        for _ in loop:
             work()
-        return sys.getallocatedblocks() - before
+        counts[1] = sys.getallocatedblocks()
     finally:
         gc.enable()
         gc.unfreeze()
+    return int(counts[1] - counts[0])
 
 
 def test_hot_path_allocation_does_not_grow() -> None:
@@ -289,7 +297,21 @@ def test_hot_path_allocation_does_not_grow() -> None:
     assert decoder.status.tolist() == [OK] * 8 and fast_decoder.status.tolist() == [OK] * 8
     growth_small = allocation_growth(cycle, 1_000)
     growth_large = allocation_growth(cycle, 10_000)
-    # Growth must not scale with the number of calls (a leak of even one block per call would
-    # show as >= 10 000 here); a handful of blocks of interpreter noise is tolerated.
-    assert growth_large <= max(growth_small, 0) + 16, (growth_small, growth_large)
-    assert growth_large < 64
+    # Measured 0 and 0 on CPython 3.11. Growth must not scale with the number of calls (a leak
+    # of one block per call would read >= 10 000); a few blocks of interpreter noise (free lists,
+    # caches) are tolerated so the test does not depend on CPython internals.
+    assert growth_large <= growth_small + 4, (growth_small, growth_large)
+    assert growth_large <= 8, (growth_small, growth_large)
+
+
+def test_decoder_takes_the_control_table_block_layouts() -> None:
+    # protocol.tables describes blocks with the same (name, offset, size, signed) fields.
+    from protocol import tables
+
+    block = tables.model("H54-200-S500-R").present_block
+    request = SyncReadRequest(block.address, block.length, [1, 2])
+    decoder = request.decoder(block.fields)
+    rows = [(-131073, 253, -3), (250961, -17000, 620)]
+    assert decoder.decode(pro_r_replies([1, 2], rows)) == 2
+    assert decoder.values["present_position"].tolist() == [-131073, 250961]
+    assert decoder.values["present_current"].tolist() == [-3, 620]
