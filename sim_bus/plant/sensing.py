@@ -1,0 +1,150 @@
+"""Ground-truth sensing from PyBullet: contacts, the ankle F/T wrench, the IMU.
+
+Contacts. ``getContactPoints`` with a body filter flips the normal when it swaps A and B but
+not the lateral friction forces, so the sign of friction would depend on the order in which
+bodies were created. The plant therefore reads the unfiltered list (the solver's own A/B
+order, where normal force * normalOnB + friction forces is the force on A) and negates it
+when the robot is B. Positions are taken on the environment's surface.
+
+F/T. For a fixed joint with a sensor, ``getJointState(...)[2]`` is the wrench the PARENT
+exerts on the CHILD, about the child's CENTRE OF MASS, in the child's inertial-frame axes
+(measured; Bullet's link frames are at the CoM). A real ankle sensor between leg (parent) and
+foot (child) reports the wrench the foot exerts on the leg at the sensor origin, so the
+plant negates it and moves the moment to the child link's frame origin (the sensor frame):
+standing, force z is positive, about +m g / 2 per foot.
+
+IMU. Angular velocity and specific force in IMU axes, orientation imu -> world (x, y, z, w).
+The specific force is f = R^T (a - g) with a the finite difference of the IMU origin's world
+velocity over one physics step and g = (0, 0, -9.81): at rest f = (0, 0, +9.81) in a level
+IMU, as an accelerometer reads.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from sim_bus.plant.frames import cross
+
+Vector3 = tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class ContactPoint:
+    """One contact between a robot link and the environment (world frame, SI)."""
+
+    link: str
+    other_body_id: int
+    position_in_world_m: Vector3
+    normal_in_world: Vector3
+    normal_force_n: float
+    force_on_robot_in_world_n: Vector3
+
+
+def contact_points(
+    raw_points: tuple, robot_id: int, link_names: dict[int, str]
+) -> list[ContactPoint]:
+    """Robot-environment contacts from an unfiltered ``getContactPoints()`` tuple."""
+    out = []
+    for point in raw_points:
+        a, b = point[1], point[2]
+        if a == b or robot_id not in (a, b):
+            continue
+        normal_on_b = np.asarray(point[7])
+        force_on_a = (
+            point[9] * normal_on_b
+            + point[10] * np.asarray(point[11])
+            + point[12] * np.asarray(point[13])
+        )
+        if a == robot_id:
+            link, other, position, normal, force = point[3], b, point[6], normal_on_b, force_on_a
+        else:
+            link, other, position, normal, force = point[4], a, point[5], -normal_on_b, -force_on_a
+        out.append(
+            ContactPoint(
+                link=link_names[link],
+                other_body_id=other,
+                position_in_world_m=tuple(position),
+                normal_in_world=(float(normal[0]), float(normal[1]), float(normal[2])),
+                normal_force_n=float(point[9]),
+                force_on_robot_in_world_n=(float(force[0]), float(force[1]), float(force[2])),
+            )
+        )
+    return out
+
+
+def center_of_pressure(points: list[ContactPoint], links: tuple[str, ...]) -> np.ndarray | None:
+    """Normal-force-weighted mean of the contact points on ``links`` [m], or None."""
+    total = 0.0
+    weighted = np.zeros(3)
+    for point in points:
+        if point.link in links and point.normal_force_n > 0.0:
+            total += point.normal_force_n
+            weighted += point.normal_force_n * np.asarray(point.position_in_world_m)
+    return weighted / total if total > 0.0 else None
+
+
+def foot_on_leg_wrench(
+    reading: tuple[float, ...],
+    child_com_in_link_m: np.ndarray,
+    force_out: np.ndarray,
+    torque_out: np.ndarray,
+) -> None:
+    """PyBullet's fixed-joint reading -> the wrench the foot exerts on the leg [N, N m],
+    about the sensor (child link frame) origin, in sensor axes.
+
+    Assumes the child's inertial axes are its link axes (diagonal URDF inertia).
+    """
+    force_on_child = np.asarray(reading[0:3])
+    moment_about_com = np.asarray(reading[3:6])
+    # Moment of the parent's force about the link origin: M_o = M_c + (c - o) x F.
+    moment_about_origin = moment_about_com + cross(child_com_in_link_m, force_on_child)
+    np.negative(force_on_child, out=force_out)
+    np.negative(moment_about_origin, out=torque_out)
+
+
+@dataclass(frozen=True)
+class ImuReading:
+    """Ideal IMU output (no noise, no bias)."""
+
+    angular_velocity_in_imu_rad_s: np.ndarray
+    specific_force_in_imu_m_s2: np.ndarray
+    quaternion_imu_to_world_xyzw: np.ndarray
+
+
+class ImuDifferentiator:
+    """Keeps the IMU origin's previous world velocity to differentiate it every step."""
+
+    def __init__(self, gravity_m_s2: float, time_step_s: float) -> None:
+        self.gravity_in_world = np.array([0.0, 0.0, -gravity_m_s2])
+        self.time_step_s = time_step_s
+        self.previous_velocity = np.zeros(3)
+        self.acceleration_in_world = np.zeros(3)
+
+    def reset(self, velocity_in_world_m_s: np.ndarray) -> None:
+        """Start from rest-relative state: no acceleration, this velocity as the last one."""
+        self.previous_velocity[:] = velocity_in_world_m_s
+        self.acceleration_in_world[:] = 0.0
+
+    def update(self, velocity_in_world_m_s: np.ndarray) -> None:
+        """One physics step later: a = (v - v_prev) / dt."""
+        np.subtract(velocity_in_world_m_s, self.previous_velocity, out=self.acceleration_in_world)
+        self.acceleration_in_world /= self.time_step_s
+        self.previous_velocity[:] = velocity_in_world_m_s
+
+    def reading(
+        self,
+        rotation_imu_to_world: np.ndarray,
+        angular_velocity_in_world: np.ndarray,
+        quaternion_xyzw: np.ndarray,
+    ) -> ImuReading:
+        """The IMU reading for the current state."""
+        specific_force = rotation_imu_to_world.T @ (
+            self.acceleration_in_world - self.gravity_in_world
+        )
+        return ImuReading(
+            angular_velocity_in_imu_rad_s=rotation_imu_to_world.T @ angular_velocity_in_world,
+            specific_force_in_imu_m_s2=specific_force,
+            quaternion_imu_to_world_xyzw=np.array(quaternion_xyzw, dtype=float),
+        )
