@@ -9,9 +9,10 @@ positions ``s_u = d.a`` and ``s_xi = d.b`` on ``l``, ``sigma = 1 + |s_xi| / |s_u
 ``s_u s_xi < 0`` (``u`` and ``xi_T`` on opposite sides of ``xi``). When that answer meets every
 bound it is the exact optimum of eq. 7 (status optimal).
 
-Repair, otherwise (status clamped), all closed form:
+Repair, otherwise (status clamped), in a bounded number of operations (O(1)):
 
-* if no timing can meet the tolerances, the minimum-violation timing (status infeasible);
+* if no timing can meet the tolerances, the closed-form minimum-violation timing
+  (:mod:`~firmware_py.step_timing.violation`, status infeasible);
 * else the best, by eq. 7 cost, of a few candidate timings, each clamped into the interval of
   timings that can meet the tolerances: the line-fit ``sigma``; the ``sigma`` that keeps
   ``xi_T`` at its foot on ``l`` after ``u`` is clamped *along* ``l`` into the CoP box; and the
@@ -21,8 +22,10 @@ Repair, otherwise (status clamped), all closed form:
   (:func:`~firmware_py.step_timing.inner.axis_cop`) and ``xi_T`` comes from eq. 4, so the
   dynamics hold exactly. That CoP is never worse than the point of ``l`` clamped into the box at
   the same timing (that point is one of its feasible choices);
-* a short safeguarded secant search on ``J*(sigma)`` from the best candidate (a fixed number of
-  steps, so O(1)).
+* a bracketed root search (Brent's method, :mod:`~firmware_py.step_timing.search`) on
+  ``dJ*/dsigma`` next to the best candidate, at most ``_POLISH_STEPS`` slope evaluations. The
+  candidates alone leave gaps of several per cent (up to 3.6x on lateral pushes) where the
+  optimum lies inside a smooth piece of ``J*``, typically with one axis on the CoP box.
 """
 
 from __future__ import annotations

@@ -6,7 +6,8 @@ continuous and piecewise smooth: a kink wherever a clip switches on or off. Ever
 root of a quadratic or linear equation in ``c`` (listed in :func:`kinks`), so the outer search
 over the feasible interval ``[f_lo, f_hi]`` is:
 
-1. a dense grid uniform in ``tau`` (geometric in ``sigma``) plus every kink and both ends;
+1. a dense grid uniform in ``tau`` (geometric in ``sigma``) plus every kink, both ends and the
+   closed-form stationary points of the piece where no axis is clipped;
 2. ``J*`` on the grid, vectorised with numpy;
 3. Brent refinement (:mod:`~firmware_py.step_timing.brent`) on each side of the best few local
    minima of the grid. Neighbouring grid points bracket one smooth piece, because the kinks are
@@ -73,7 +74,11 @@ def best_c(
     tau = np.linspace(math.log1p(f_lo) / omega, math.log1p(f_hi) / omega, GRID_POINTS)
     grid = np.expm1(omega * tau)
     grid[0], grid[-1] = f_lo, f_hi
-    extra = [k for k in kinks(ax, a1, a2) + kinks(ay, a1, a2) if f_lo < k < f_hi]
+    extra = [
+        k
+        for k in kinks(ax, a1, a2) + kinks(ay, a1, a2) + free_stationary_points(ax, ay, a1, a2)
+        if f_lo < k < f_hi
+    ]
     points = np.unique(np.concatenate((grid, np.asarray(extra, dtype=float))))
     costs = grid_costs(points, ax, a1, a2) + grid_costs(points, ay, a1, a2)
     f = lambda c: cost_at(c, ax, ay, a1, a2)  # noqa: E731
@@ -142,7 +147,7 @@ def grid_costs(c: np.ndarray, axis: AxisData, a1: float, a2: float) -> np.ndarra
     r = (xi - target) + c * xi
     den = a1 + a2 * c * c
     pos = c > 0.0
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         stat = np.where(den > 0.0, (a1 * u0 + a2 * c * r) / den, u0)
         t_lo = np.where(pos, (r - tol) / c, -np.inf)
         t_hi = np.where(pos, (r + tol) / c, np.inf)
@@ -177,6 +182,22 @@ def kinks(axis: AxisData, a1: float, a2: float) -> list[float]:
             roots += _quadratic_roots(-s * tol * a2, a1 * (xi - u0), a1 * d - s * tol * a1)
             for bound in (lo, hi):
                 roots += _quadratic_roots(0.0, xi - bound, d - s * tol)
+    return [r for r in roots if r >= 0.0 and math.isfinite(r)]
+
+
+def free_stationary_points(ax: AxisData, ay: AxisData, a1: float, a2: float) -> list[float]:
+    """The stationary points of ``J*`` where neither axis is clipped (the line-fit optimum).
+
+    There ``J* = a1 a2 |b + c a|^2 / (a1 + a2 c^2)`` with ``a = u0 - xi`` and ``b = xi* - xi``,
+    whose slope vanishes at the roots of
+    ``-a2 (a.b) c^2 + (a1 |a|^2 - a2 |b|^2) c + a1 (a.b) = 0``.
+    """
+    a_x, a_y = ax[1] - ax[0], ay[1] - ay[0]
+    b_x, b_y = ax[4] - ax[0], ay[4] - ay[0]
+    ab = a_x * b_x + a_y * b_y
+    aa = a_x * a_x + a_y * a_y
+    bb = b_x * b_x + b_y * b_y
+    roots = _quadratic_roots(-a2 * ab, a1 * aa - a2 * bb, a1 * ab)
     return [r for r in roots if r >= 0.0 and math.isfinite(r)]
 
 

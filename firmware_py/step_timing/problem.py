@@ -24,6 +24,10 @@ from firmware_py.errors import ProblemError
 Vec2 = tuple[float, float]
 Box2 = tuple[tuple[float, float], tuple[float, float]]
 
+# Largest omega * t_max accepted: sigma = e^{omega tau} stays far from overflow (e^709), and no
+# real step lasts 50 LIP time constants.
+MAX_OMEGA_TAU = 50.0
+
 
 class SolutionStatus(enum.StrEnum):
     """How a solution relates to the problem's constraints."""
@@ -82,6 +86,11 @@ class StepTimingProblem:
             raise ProblemError(f"remaining_time_bounds: t_min {t_min} < 0")
         if t_min > t_max:
             raise ProblemError(f"remaining_time_bounds: t_min {t_min} > t_max {t_max}")
+        if self.omega * t_max > MAX_OMEGA_TAU:
+            raise ProblemError(
+                f"remaining_time_bounds: omega * t_max = {self.omega * t_max:.4g} exceeds "
+                f"{MAX_OMEGA_TAU} (the DCM would grow by more than e^{MAX_OMEGA_TAU:g})"
+            )
         _check_vec("weights", self.weights)
         if self.weights[0] < 0.0 or self.weights[1] < 0.0 or sum(self.weights) <= 0.0:
             raise ProblemError("weights: must be >= 0 and not both 0")

@@ -11,7 +11,6 @@ by enumerating the breakpoints and the vertex of each quadratic piece: O(1), no 
 from __future__ import annotations
 
 import itertools
-import math
 
 from firmware_py.step_timing.inner import AxisData, cost_at, violation_at
 
@@ -19,36 +18,35 @@ from firmware_py.step_timing.inner import AxisData, cost_at, violation_at
 _TIE_REL = 1e-12
 
 
-def _lines(ax: AxisData, ay: AxisData) -> list[tuple[int, float, float]]:
-    """The affine pieces ``(axis, alpha, beta)`` of ``e_k(c) = max(0, alpha c + beta)``."""
-    lines = []
-    for k, (xi, _u0, lo, hi, target, tol) in enumerate((ax, ay)):
+def _lines(ax: AxisData, ay: AxisData) -> tuple[tuple[float, float, float, float], ...]:
+    """``(alpha1, beta1, alpha2, beta2)`` per axis: ``e_k = max(0, alpha c + beta)``."""
+    out = []
+    for xi, _u0, lo, hi, target, tol in (ax, ay):
         d = xi - target
-        lines.append((k, xi - hi, d - tol))
-        lines.append((k, lo - xi, -d - tol))
-    return lines
+        out.append((xi - hi, d - tol, lo - xi, -d - tol))
+    return tuple(out)
 
 
 def _piece_vertex(
-    lines: list[tuple[int, float, float]], left: float, right: float
-) -> float | None:
+    lines: tuple[tuple[float, float, float, float], ...], left: float, right: float
+) -> float:
     """The minimiser of the quadratic piece of ``P`` on ``[left, right]``, clipped to it."""
     mid = 0.5 * (left + right)
-    best: list[tuple[float, float] | None] = [None, None]
-    for k, alpha, beta in lines:
-        value = alpha * mid + beta
-        if value > 0.0 and (best[k] is None or value > best[k][0] * mid + best[k][1]):
-            best[k] = (alpha, beta)
     s_aa = 0.0
     s_ab = 0.0
-    for pair in best:
-        if pair is not None:
-            s_aa += pair[0] * pair[0]
-            s_ab += pair[0] * pair[1]
+    for alpha1, beta1, alpha2, beta2 in lines:
+        v1 = alpha1 * mid + beta1
+        v2 = alpha2 * mid + beta2
+        if v1 >= v2 and v1 > 0.0:
+            s_aa += alpha1 * alpha1
+            s_ab += alpha1 * beta1
+        elif v2 > v1 and v2 > 0.0:
+            s_aa += alpha2 * alpha2
+            s_ab += alpha2 * beta2
     if s_aa <= 0.0:
-        return None
+        return mid  # P is constant on this piece
     vertex = -s_ab / s_aa
-    return min(max(vertex, left), right)
+    return left if vertex < left else (right if vertex > right else vertex)
 
 
 def min_violation_c(
@@ -61,26 +59,17 @@ def min_violation_c(
     """
     lines = _lines(ax, ay)
     points = [c_lo, c_hi]
-    for _k, alpha, beta in lines:
-        if alpha != 0.0:
-            root = -beta / alpha
-            if math.isfinite(root) and c_lo < root < c_hi:
-                points.append(root)
+    for alpha1, beta1, alpha2, beta2 in lines:
+        for alpha, beta in ((alpha1, beta1), (alpha2, beta2)):
+            if alpha != 0.0:
+                root = -beta / alpha
+                if c_lo < root < c_hi:  # also drops the infinite roots of tol = inf
+                    points.append(root)
     points.sort()
-    candidates = list(points)
-    for left, right in itertools.pairwise(points):
-        vertex = _piece_vertex(lines, left, right)
-        if vertex is not None:
-            candidates.append(vertex)
-    best_c = candidates[0]
-    best_p = violation_at(best_c, ax, ay)
-    best_j = cost_at(best_c, ax, ay, a1, a2)
-    for c in candidates[1:]:
-        p = violation_at(c, ax, ay)
-        if p < best_p * (1.0 - _TIE_REL):
-            best_c, best_p, best_j = c, p, cost_at(c, ax, ay, a1, a2)
-        elif p <= best_p * (1.0 + _TIE_REL):
-            j = cost_at(c, ax, ay, a1, a2)
-            if j < best_j:
-                best_c, best_p, best_j = c, min(p, best_p), j
-    return best_c
+    candidates = points + [_piece_vertex(lines, l, r) for l, r in itertools.pairwise(points)]
+    values = [violation_at(c, ax, ay) for c in candidates]
+    best_p = min(values)
+    tied = [c for c, v in zip(candidates, values, strict=True) if v <= best_p * (1.0 + _TIE_REL)]
+    if len(tied) == 1 or min(tied) == max(tied):
+        return tied[0]
+    return min(tied, key=lambda c: cost_at(c, ax, ay, a1, a2))

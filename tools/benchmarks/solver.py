@@ -66,7 +66,8 @@ def feasible_push_problems(
 
 
 def is_feasible(p: StepTimingProblem, s: StepTimingSolution, slack: float) -> bool:
-    """Box, time bounds, eq. 4 dynamics and DCM tolerance all hold within ``slack`` [m, s]."""
+    """Box, time bounds, eq. 4 dynamics and DCM tolerance all hold within ``slack`` [m, s]
+    (relative to the size of the terms for the dynamics)."""
     values = (*s.cop, *s.dcm_end, s.remaining_time, s.cost)
     if not all(math.isfinite(v) for v in values):
         return False
@@ -78,7 +79,9 @@ def is_feasible(p: StepTimingProblem, s: StepTimingSolution, slack: float) -> bo
         lo, hi = p.cop_bounds[k]
         if not lo - slack <= s.cop[k] <= hi + slack:
             return False
-        if abs(sigma * p.dcm[k] + (1.0 - sigma) * s.cop[k] - s.dcm_end[k]) > slack:
+        # The dynamics hold to rounding, which grows with sigma.
+        scale = 1.0 + sigma * (abs(p.dcm[k]) + abs(s.cop[k]))
+        if abs(sigma * p.dcm[k] + (1.0 - sigma) * s.cop[k] - s.dcm_end[k]) > slack * scale:
             return False
         if abs(s.dcm_end[k] - p.dcm_target[k]) > p.dcm_tolerance[k] + slack:
             return False
