@@ -41,6 +41,8 @@ OVERHEAD_SIZE: Final = 7
 MIN_INSTRUCTION_LENGTH: Final = 3
 #: Smallest LEN of a status packet (INST + ERR + CRC).
 MIN_STATUS_LENGTH: Final = 4
+#: Smallest LEN of a Fast Sync/Bulk Read reply (INST + one segment: ERR, ID, CRC).
+MIN_FAST_REPLY_LENGTH: Final = 5
 #: Largest LEN accepted by default: the Python SDK discards received packets with LEN > 1024.
 MAX_LENGTH: Final = 1024
 

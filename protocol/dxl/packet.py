@@ -13,6 +13,7 @@ from protocol.dxl.constants import (
     BROADCAST_ID,
     MAX_ID,
     MAX_LENGTH,
+    MIN_FAST_REPLY_LENGTH,
     MIN_INSTRUCTION_LENGTH,
     MIN_STATUS_LENGTH,
     OVERHEAD_SIZE,
@@ -183,6 +184,8 @@ def decode_packet(
     length = raw[5] | raw[6] << 8
     is_status = raw[PREFIX_SIZE] == STATUS_INSTRUCTION
     minimum = MIN_STATUS_LENGTH if is_status else MIN_INSTRUCTION_LENGTH
+    if is_status and dxl_id == BROADCAST_ID:
+        minimum = MIN_FAST_REPLY_LENGTH
     if not minimum <= length <= max_length or length != len(raw) - OVERHEAD_SIZE:
         raise MalformedPacketError(
             f"ID {dxl_id}: LEN {length} does not fit a {len(raw)}-byte packet",

@@ -39,6 +39,7 @@ from protocol.dxl.constants import (
     HEADER,
     MAX_ID,
     MAX_LENGTH,
+    MIN_FAST_REPLY_LENGTH,
     MIN_INSTRUCTION_LENGTH,
     MIN_STATUS_LENGTH,
     OVERHEAD_SIZE,
@@ -48,7 +49,7 @@ from protocol.dxl.constants import (
 from protocol.dxl.crc import crc16
 from protocol.dxl.errors import DxlArgumentError, FastReplyError, MalformedPacketError
 from protocol.dxl.packet import FastReply, Packet, packet_from_frame
-from protocol.dxl.status import SEGMENT_OVERHEAD, split_fast_reply
+from protocol.dxl.status import split_fast_reply
 
 
 class DiscardReason(StrEnum):
@@ -164,9 +165,7 @@ class StreamParser:
         if have < 8:
             return _NEED_MORE, None, ""
         if buf[pos + 7] == STATUS_INSTRUCTION:
-            minimum = MIN_STATUS_LENGTH
-            if dxl_id == BROADCAST_ID:
-                minimum = 1 + SEGMENT_OVERHEAD
+            minimum = MIN_FAST_REPLY_LENGTH if dxl_id == BROADCAST_ID else MIN_STATUS_LENGTH
             if length < minimum:
                 return 8, DiscardReason.BAD_LENGTH, f"ID {dxl_id}: status LEN {length}"
         total = OVERHEAD_SIZE + length

@@ -97,7 +97,7 @@ COMMANDS = st.one_of(
 )
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(COMMANDS)
 def test_every_instruction_round_trips(command: object) -> None:
     wire = command.encode()  # type: ignore[attr-defined]

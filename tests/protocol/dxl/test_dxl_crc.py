@@ -41,7 +41,7 @@ def test_empty_and_odd_lengths() -> None:
         assert crc16(data) == crc_bitwise(data)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(st.binary(max_size=300), st.integers(0, 0xFFFF), st.data())
 def test_matches_definition_and_sdk_with_slices(
     data: bytes, init: int, draw: st.DataObject
@@ -56,7 +56,7 @@ def test_matches_definition_and_sdk_with_slices(
     assert Protocol2PacketHandler().updateCRC(init, list(data[start:end]), end - start) == expected
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100, deadline=None, derandomize=True)
 @given(st.binary(max_size=100), st.binary(max_size=100))
 def test_continuation(a: bytes, b: bytes) -> None:
     # No final XOR: the register after ``a`` continues into ``b`` (running Fast-reply CRCs).

@@ -53,7 +53,7 @@ def pro_r_replies(ids: list[int], rows: list[tuple[int, int, int]], error: int =
 # --- Sync Write encoder ------------------------------------------------------------------------
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=150, deadline=None, derandomize=True)
 @given(
     st.data(),
     st.sampled_from([(1, False), (1, True), (2, False), (2, True), (4, False), (4, True)]),
@@ -122,7 +122,7 @@ def test_sync_read_request() -> None:
 # --- Sync Read decoder: ordinary replies ---------------------------------------------------------
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100, deadline=None, derandomize=True)
 @given(st.data())
 def test_decoder_reads_every_value(data: st.DataObject) -> None:
     ids = data.draw(st.lists(st.integers(0, 252), min_size=1, max_size=10, unique=True))

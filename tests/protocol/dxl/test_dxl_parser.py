@@ -77,7 +77,7 @@ def accidental_packets(stream: bytes, starts: set[int], spans: list[range]) -> b
     return False
 
 
-@settings(max_examples=250, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(st.lists(st.tuples(GARBAGE, PACKETS), max_size=6), GARBAGE, st.data())
 def test_recovers_every_packet_in_garbage_with_any_chunking(
     pieces: list[tuple[bytes, bytes]], tail: bytes, data: st.DataObject

@@ -205,7 +205,7 @@ def sdk_calls(draw: st.DrawFn) -> tuple[Callable[[FakePort], Any], Command]:
     return bulk_write, BulkWrite(writes)
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(sdk_calls())
 def test_what_the_sdk_sends_we_read(case: tuple[Callable[[FakePort], Any], Command]) -> None:
     call, command = case
@@ -252,7 +252,7 @@ def lossy_for_sdk(body: bytes) -> bool:
     return first >= 0 and b"\xff\xfd\xfd" in body[first + 1 :]
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(IDS, st.integers(0, 255), DATA)
 def test_the_sdk_reads_our_status_packets(dxl_id: int, error: int, data: bytes) -> None:
     reply = build_status(dxl_id, error, data)
@@ -306,7 +306,7 @@ def emulated_replies(blocks: dict[int, bytes]) -> Responder:
     return respond
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=100, deadline=None, derandomize=True)
 @given(
     st.lists(IDS, min_size=1, max_size=8, unique=True),
     st.integers(1, 8),

@@ -34,7 +34,7 @@ from protocol.dxl import (
 DATA = st.lists(st.sampled_from([0xFF, 0xFD, 0x00]) | st.integers(0, 255), max_size=30).map(bytes)
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(st.integers(0, 252), st.integers(0, 255), DATA)
 def test_status_round_trip(dxl_id: int, error: int, data: bytes) -> None:
     wire = build_status(dxl_id, error, data)
@@ -57,7 +57,7 @@ def fast_segments(draw: st.DrawFn) -> list[tuple[int, int, bytes]]:
     return [(i, draw(st.sampled_from([0, 0, 0x80, 0x07])), draw(DATA)) for i in ids]
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=150, deadline=None, derandomize=True)
 @given(fast_segments())
 def test_fast_reply_layout_and_running_crcs(segments: list[tuple[int, int, bytes]]) -> None:
     wire = build_fast_reply(segments)

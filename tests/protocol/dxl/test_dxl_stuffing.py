@@ -76,7 +76,7 @@ def test_sdk_drops_a_real_fd_where_we_do_not() -> None:
     assert unstuff(stuffed) == body
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=300, deadline=None, derandomize=True)
 @given(ADVERSARIAL)
 def test_round_trip_adversarial(body: bytes) -> None:
     stuffed = stuff(body)
@@ -93,7 +93,7 @@ def test_round_trip_adversarial(body: bytes) -> None:
     assert bytes(back[1 : 1 + len(body)]) == body
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=200, deadline=None, derandomize=True)
 @given(ADVERSARIAL)
 def test_lenient_takes_invalid_stuffing_as_sent(region: bytes) -> None:
     bad = find_unstuffed_trigger(region)
