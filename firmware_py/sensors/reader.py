@@ -154,8 +154,8 @@ class CanSensorReader:
         state = self.state
         sensors = robot.sensors
         imu = sensors.imu
-        np.copyto(imu.gyro_rad_s, state.angular_velocity_in_imu_radps)
-        np.copyto(imu.accel_m_s2, state.specific_force_in_imu_mps2)
+        np.copyto(imu.gyro_rad_s, state.angular_velocity_in_imu_rad_s)
+        np.copyto(imu.accel_m_s2, state.specific_force_in_imu_m_s2)
         np.copyto(imu.quaternion_wxyz, state.orientation_imu_in_world_wxyz)
         imu.last_update_cycle = self._last_update(Sensor.IMU)
         left, right = sensors.ft_left, sensors.ft_right

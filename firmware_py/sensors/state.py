@@ -28,7 +28,7 @@ class CanSensorState:
     """Latest good sensor values (SI, sensor frames) and per-frame / per-sensor health.
 
     Values, kept from the last good frame of each kind:
-        angular_velocity_in_imu_radps (3,) [rad/s], specific_force_in_imu_mps2 (3,) [m/s^2],
+        angular_velocity_in_imu_rad_s (3,) [rad/s], specific_force_in_imu_m_s2 (3,) [m/s^2],
         orientation_imu_in_world_wxyz (4,) unit quaternion, force_in_sensor_n (2, 3) [N] and
         torque_in_sensor_nm (2, 3) [N m], row 0 the left ankle, row 1 the right.
     Per frame (int64 counts since start unless said):
@@ -44,8 +44,8 @@ class CanSensorState:
     """
 
     def __init__(self) -> None:
-        self.angular_velocity_in_imu_radps = np.zeros(3)
-        self.specific_force_in_imu_mps2 = np.zeros(3)
+        self.angular_velocity_in_imu_rad_s = np.zeros(3)
+        self.specific_force_in_imu_m_s2 = np.zeros(3)
         self.orientation_imu_in_world_wxyz = np.array([1.0, 0.0, 0.0, 0.0])
         self.force_in_sensor_n = np.zeros((2, 3))
         self.torque_in_sensor_nm = np.zeros((2, 3))
@@ -70,9 +70,9 @@ class CanSensorState:
         """The value array (a view) a frame of ``layout`` is decoded into."""
         stream = layout.stream
         if stream == 0:
-            return self.angular_velocity_in_imu_radps
+            return self.angular_velocity_in_imu_rad_s
         if stream == 1:
-            return self.specific_force_in_imu_mps2
+            return self.specific_force_in_imu_m_s2
         if stream == 2:
             return self.orientation_imu_in_world_wxyz
         side = 0 if layout.sensor is Sensor.FT_LEFT else 1

@@ -158,29 +158,29 @@ class ImuNode(SensorNode):
         rng = np.random.default_rng(seed)
         self._truth = truth
         self._gyro_noise = VectorNoise(
-            noise.angular_velocity_std_radps, noise.angular_velocity_bias_std_radps, rng
+            noise.angular_velocity_std_rad_s, noise.angular_velocity_bias_std_rad_s, rng
         )
         self._accel_noise = VectorNoise(
-            noise.specific_force_std_mps2, noise.specific_force_bias_std_mps2, rng
+            noise.specific_force_std_m_s2, noise.specific_force_bias_std_m_s2, rng
         )
         self._orientation_noise = OrientationNoise(
             noise.orientation_std_rad, noise.orientation_bias_std_rad, rng
         )
 
     @property
-    def angular_velocity_bias_radps(self) -> np.ndarray:
+    def angular_velocity_bias_rad_s(self) -> np.ndarray:
         """The gyro's constant bias drawn from the seed [rad/s], (3,)."""
         return self._gyro_noise.bias
 
     @property
-    def specific_force_bias_mps2(self) -> np.ndarray:
+    def specific_force_bias_m_s2(self) -> np.ndarray:
         """The accelerometer's constant bias drawn from the seed [m/s^2], (3,)."""
         return self._accel_noise.bias
 
     def _sample(self) -> None:
         gyro, accel, orientation = (stream.values for stream in self._streams)
-        gyro[:] = self._truth.angular_velocity_in_imu_radps()
-        accel[:] = self._truth.specific_force_in_imu_mps2()
+        gyro[:] = self._truth.angular_velocity_in_imu_rad_s()
+        accel[:] = self._truth.specific_force_in_imu_m_s2()
         orientation[:] = self._truth.orientation_imu_in_world_wxyz()
         self._gyro_noise.apply(gyro)
         self._accel_noise.apply(accel)

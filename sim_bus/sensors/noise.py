@@ -20,10 +20,10 @@ from sim_bus.sensors.errors import SensorSimError
 class ImuNoise:
     """IMU error model: white noise std and turn-on bias std of each channel (per axis)."""
 
-    angular_velocity_std_radps: float = 0.004
-    angular_velocity_bias_std_radps: float = 0.005
-    specific_force_std_mps2: float = 0.03
-    specific_force_bias_std_mps2: float = 0.05
+    angular_velocity_std_rad_s: float = 0.004
+    angular_velocity_bias_std_rad_s: float = 0.005
+    specific_force_std_m_s2: float = 0.03
+    specific_force_bias_std_m_s2: float = 0.05
     orientation_std_rad: float = 0.002
     orientation_bias_std_rad: float = 0.005
 

@@ -15,7 +15,7 @@ from typing import Protocol
 
 import numpy as np
 
-STANDARD_GRAVITY_MPS2 = 9.80665
+STANDARD_GRAVITY_M_S2 = 9.80665
 """Standard gravity [m/s^2]."""
 
 Vector = Sequence[float] | np.ndarray
@@ -24,11 +24,11 @@ Vector = Sequence[float] | np.ndarray
 class ImuTruth(Protocol):
     """The true motion of the IMU, all in the IMU's own frame except the orientation."""
 
-    def angular_velocity_in_imu_radps(self) -> Vector:
+    def angular_velocity_in_imu_rad_s(self) -> Vector:
         """Angular velocity of the IMU w.r.t. the world, in the IMU frame [rad/s], shape (3,)."""
         ...
 
-    def specific_force_in_imu_mps2(self) -> Vector:
+    def specific_force_in_imu_m_s2(self) -> Vector:
         """Specific force ``R^T (a - g)`` in the IMU frame [m/s^2], shape (3,).
 
         What an accelerometer reads: ``(0, 0, +9.81)`` for an IMU at rest with z up.
@@ -59,13 +59,13 @@ class WrenchSource(Protocol):
 class StillImu:
     """An IMU at rest, level, z up: no rotation, specific force ``+g`` along z."""
 
-    gravity_mps2: float = STANDARD_GRAVITY_MPS2
+    gravity_m_s2: float = STANDARD_GRAVITY_M_S2
 
-    def angular_velocity_in_imu_radps(self) -> Vector:
+    def angular_velocity_in_imu_rad_s(self) -> Vector:
         return (0.0, 0.0, 0.0)
 
-    def specific_force_in_imu_mps2(self) -> Vector:
-        return (0.0, 0.0, self.gravity_mps2)
+    def specific_force_in_imu_m_s2(self) -> Vector:
+        return (0.0, 0.0, self.gravity_m_s2)
 
     def orientation_imu_in_world_wxyz(self) -> Vector:
         return (1.0, 0.0, 0.0, 0.0)
@@ -75,7 +75,7 @@ class StillImu:
 class ConstantWrench:
     """A constant wrench; by default half the weight of the 45 kg robot, straight up."""
 
-    force_n: tuple[float, float, float] = (0.0, 0.0, 0.5 * 45.0 * STANDARD_GRAVITY_MPS2)
+    force_n: tuple[float, float, float] = (0.0, 0.0, 0.5 * 45.0 * STANDARD_GRAVITY_M_S2)
     torque_nm: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def force_in_sensor_n(self) -> Vector:

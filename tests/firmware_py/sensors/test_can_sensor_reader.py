@@ -75,7 +75,7 @@ def test_frames_are_drained_into_state_exactly_as_sent(link: Link) -> None:
             tuple(target) == decode(layout.arbitration_id, link.sent[layout.arbitration_id]).values
         )
     assert state.force_in_sensor_n[1] == pytest.approx((1.0, 2.0, 300.0), abs=3.0)
-    assert state.specific_force_in_imu_mps2[2] == pytest.approx(9.80665, abs=0.3)
+    assert state.specific_force_in_imu_m_s2[2] == pytest.approx(9.80665, abs=0.3)
     assert not state.stale.any() and not state.sensor_stale.any()
     assert state.cycles_since_good.tolist() == [0] * len(LAYOUTS)
     for counts in (state.crc_errors, state.counter_jumps, state.invalid_frames):
@@ -105,13 +105,13 @@ def test_stale_after_the_configured_cycles_without_frames(link: Link) -> None:
 
 def test_a_corrupted_frame_is_counted_as_crc_error_and_ignored(link: Link) -> None:
     link.cycles(1, first=0)
-    before = link.reader.state.angular_velocity_in_imu_radps.copy()
+    before = link.reader.state.angular_velocity_in_imu_rad_s.copy()
     link.suite.faults[Sensor.IMU].corrupt_next(1, arbitration_id=0x100)
     link.suite.tick(6)  # one sample (an even tick), its gyro frame corrupted
     link.reader.update(1)
     state = link.reader.state
     assert state.crc_errors.tolist() == [1, 0, 0, 0, 0, 0, 0]
-    assert np.array_equal(state.angular_velocity_in_imu_radps, before)
+    assert np.array_equal(state.angular_velocity_in_imu_rad_s, before)
     assert state.last_good_cycle[0] == 0 and state.last_good_cycle[1] == 1
 
 
@@ -197,7 +197,7 @@ def test_drain_fills_the_runtime_sensor_state(link: Link) -> None:
         link.tick += 1
     link.reader.drain(robot, 1)
     state, sensors = link.reader.state, robot.sensors
-    assert np.array_equal(sensors.imu.gyro_rad_s, state.angular_velocity_in_imu_radps)
+    assert np.array_equal(sensors.imu.gyro_rad_s, state.angular_velocity_in_imu_rad_s)
     assert np.array_equal(sensors.imu.quaternion_wxyz, state.orientation_imu_in_world_wxyz)
     assert np.array_equal(sensors.ft_right.force_n, state.force_in_sensor_n[1])
     assert np.array_equal(sensors.ft_left.torque_nm, state.torque_in_sensor_nm[0])

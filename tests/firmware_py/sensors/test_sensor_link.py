@@ -28,11 +28,11 @@ class SwayingRobot:
     def __init__(self) -> None:
         self.samples = 0
 
-    def angular_velocity_in_imu_radps(self) -> np.ndarray:
+    def angular_velocity_in_imu_rad_s(self) -> np.ndarray:
         self.samples += 1
         return np.array([0.01, -0.02, 0.03]) * self.samples
 
-    def specific_force_in_imu_mps2(self) -> tuple[float, float, float]:
+    def specific_force_in_imu_m_s2(self) -> tuple[float, float, float]:
         return (0.1 * np.sin(self.samples), 0.05, 9.81)
 
     def orientation_imu_in_world_wxyz(self) -> tuple[float, float, float, float]:

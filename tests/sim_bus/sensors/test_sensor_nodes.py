@@ -35,10 +35,10 @@ from sim_bus.sensors import (
 class SpinningImu:
     """A fake truth: fixed rates, a quarter turn about z."""
 
-    def angular_velocity_in_imu_radps(self) -> tuple[float, float, float]:
+    def angular_velocity_in_imu_rad_s(self) -> tuple[float, float, float]:
         return (0.5, -1.25, 3.0)
 
-    def specific_force_in_imu_mps2(self) -> tuple[float, float, float]:
+    def specific_force_in_imu_m_s2(self) -> tuple[float, float, float]:
         return (0.1, 0.2, 9.81)
 
     def orientation_imu_in_world_wxyz(self) -> np.ndarray:
@@ -141,7 +141,7 @@ def test_noise_has_the_configured_spread_around_a_constant_bias(sink: can.BusABC
     for tick in range(len(samples)):
         node.tick(tick)
         samples[tick] = node.values(IMU_ANGULAR_VELOCITY.arbitration_id)
-    bias = node.angular_velocity_bias_radps
+    bias = node.angular_velocity_bias_rad_s
     assert np.all(np.abs(bias) > 1e-4)  # drawn from the seed, not zero
     assert samples.mean(axis=0) == pytest.approx(bias, abs=4 * 0.01 / np.sqrt(4000))
     assert samples.std(axis=0) == pytest.approx(np.full(3, 0.01), rel=0.1)
