@@ -49,6 +49,7 @@ class TelemetryPublisher:
         self.key = telemetry_key(robot)
         self.schema_key = schema_key(robot)
         self._config = zenoh_config(listen, connect)
+        self.endpoints = {"listen": list(listen), "connect": list(connect)}
         self._poll_interval_s = poll_interval_s
         self._description = schema.description_bytes()
         self._stop = threading.Event()
@@ -66,14 +67,20 @@ class TelemetryPublisher:
 
         if self._thread is not None:
             raise TelemetryError("telemetry publisher already started")
-        self._session = zenoh.open(self._config)
-        self._publisher = self._session.declare_publisher(
-            self.key,
-            congestion_control=zenoh.CongestionControl.DROP,
-            priority=zenoh.Priority.DATA_LOW,
-            express=True,
-        )
-        self._queryable = self._session.declare_queryable(self.schema_key, self._answer_schema)
+        try:
+            self._session = zenoh.open(self._config)
+            self._publisher = self._session.declare_publisher(
+                self.key,
+                congestion_control=zenoh.CongestionControl.DROP,
+                priority=zenoh.Priority.DATA_LOW,
+                express=True,
+            )
+            self._queryable = self._session.declare_queryable(self.schema_key, self._answer_schema)
+        except zenoh.ZError as exc:
+            self.stop()
+            raise TelemetryError(
+                f"telemetry: cannot open zenoh on {self.endpoints} for {self.key}: {exc}"
+            ) from exc
         self._stop.clear()
         self._thread = threading.Thread(target=self._run, name="telemetry-publisher", daemon=True)
         self._thread.start()

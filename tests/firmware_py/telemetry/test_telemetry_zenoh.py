@@ -177,3 +177,13 @@ def test_stop_joins_and_can_be_called_twice() -> None:
     publisher.stop()
     publisher.stop()
     assert publisher._thread is None and publisher._session is None
+
+
+def test_a_busy_port_is_a_clear_error() -> None:
+    port = free_port()
+    ring = Ring(SCHEMA.record_size, 4)
+    with TelemetryPublisher(ring, SCHEMA, "first", listen=[f"tcp/127.0.0.1:{port}"]):
+        second = TelemetryPublisher(ring, SCHEMA, "second", listen=[f"tcp/127.0.0.1:{port}"])
+        with pytest.raises(TelemetryError, match=f"127.0.0.1:{port}"):
+            second.start()
+        assert second._session is None and second._thread is None
