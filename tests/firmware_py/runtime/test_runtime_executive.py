@@ -192,3 +192,43 @@ def test_run_restores_the_collector_and_stops_at_max_cycles() -> None:
     assert executive.run(max_cycles=10) == 10
     assert gc.isenabled() and gc.get_freeze_count() == 0
     assert executive.safety.state is RuntimeState.STAND
+
+
+class SteppedTime:
+    """Fake monotonic time for a WallClock; the test's stages move it to model their cost."""
+
+    def __init__(self) -> None:
+        self.now = 10**9
+
+    def time_ns(self) -> int:
+        self.now += 1_000
+        return self.now
+
+    def sleep_until(self, deadline_ns: int) -> None:
+        self.now = max(self.now, deadline_ns)
+
+
+def test_wall_clock_overruns_reach_timing_and_compute_time_is_measured() -> None:
+    from firmware_py.runtime.wall_clock import WallClock
+
+    fake = SteppedTime()
+    executive = make_executive(safety_config=SafetyConfig(overrun_storm_count=3))
+    executive.clock = WallClock(5_000_000, time_ns=fake.time_ns, sleep_until_ns=fake.sleep_until)
+    computes: list[tuple[int, int, int]] = []
+
+    def slow_control(state, command_out, dt_s: float) -> None:
+        command_out.goal_current_a.fill(0.25)
+        fake.now += 12_000_000 if state.cycle in (10, 12, 14) else 1_000_000
+
+    def record(state, command, timing, safety, compute_ns: int) -> None:
+        computes.append((timing.cycle, compute_ns, timing.skipped_total))
+
+    executive.controller.compute = slow_control
+    executive.telemetry.publish = record
+    executive.run(max_cycles=100)
+    assert all(compute_ns >= 1_000_000 for _, compute_ns, _ in computes)
+    # Cycle 10 takes 12 ms: deadline 11 (5 ms on) is skipped whole, deadline 12 runs 2 ms late.
+    assert computes[10][2] == 0 and computes[11][2] == 1
+    assert executive.clock.timing.overruns == 3
+    assert executive.safety.fault_event is SafetyEvent.OVERRUN_STORM
+    assert executive.safety.state is RuntimeState.OFF
