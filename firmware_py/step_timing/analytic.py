@@ -23,7 +23,7 @@ Repair, otherwise (status clamped), in a bounded number of operations (O(1)):
   dynamics hold exactly. That CoP is never worse than the point of ``l`` clamped into the box at
   the same timing (that point is one of its feasible choices);
 * a bracketed root search (Brent's method, :mod:`~firmware_py.step_timing.search`) on
-  ``dJ*/dsigma`` next to the best candidate, at most ``_POLISH_STEPS`` slope evaluations. The
+  ``dJ*/dsigma`` next to the best candidate, at most ``POLISH_STEPS`` slope evaluations. The
   candidates alone leave gaps of several per cent (up to 3.6x on lateral pushes) where the
   optimum lies inside a smooth piece of ``J*``, typically with one axis on the CoP box.
 """
@@ -47,7 +47,7 @@ from firmware_py.step_timing.violation import min_violation_c
 _TIE_REL = 1e-12
 
 # Slope evaluations of the final secant search, and its relative stopping width in c.
-_POLISH_STEPS = 16
+POLISH_STEPS = 16
 _POLISH_XTOL = 1e-7
 
 _OPTIMAL = SolutionStatus.OPTIMAL
@@ -55,8 +55,15 @@ _CLAMPED = SolutionStatus.CLAMPED
 _INFEASIBLE = SolutionStatus.INFEASIBLE
 
 
-def solve_analytic(problem: StepTimingProblem) -> StepTimingSolution:
-    """Solve eq. 7 by the line fit, repairing it in closed form when a bound is active."""
+def solve_analytic(
+    problem: StepTimingProblem, *, polish_steps: int = POLISH_STEPS
+) -> StepTimingSolution:
+    """Solve eq. 7 by the line fit, repairing it in O(1) when a bound is active.
+
+    ``polish_steps`` caps the slope evaluations of the final root search; 0 leaves the repair
+    at the best clamped candidate (how much the search buys is measured by
+    ``strider bench solver``).
+    """
     xi_x, xi_y = problem.dcm
     u0_x, u0_y = problem.cop_nominal
     xs_x, xs_y = problem.dcm_target
@@ -91,7 +98,7 @@ def solve_analytic(problem: StepTimingProblem) -> StepTimingSolution:
                     cost=a1 * (du_x * du_x + du_y * du_y) + a2 * (e_x * e_x + e_y * e_y),
                     status=_OPTIMAL,
                 )
-    return _repair(problem, c_line, s_u, s_xi, d_x, d_y, c_lo, c_hi)
+    return _repair(problem, c_line, s_u, s_xi, d_x, d_y, c_lo, c_hi, polish_steps)
 
 
 def fit_direction(
@@ -132,6 +139,7 @@ def _repair(
     d_y: float,
     c_lo: float,
     c_hi: float,
+    polish_steps: int,
 ) -> StepTimingSolution:
     """The clamped (or minimum-violation) answer when the line fit violates a bound."""
     (lo_x, hi_x), (lo_y, hi_y) = problem.cop_bounds
@@ -150,9 +158,10 @@ def _repair(
         candidates = [f_lo, f_hi]
         if c_line >= 0.0:
             for c in (c_line, _along_line_c(s_u, s_xi, d_x, d_y, ax, ay)):
-                if c >= 0.0:
-                    candidates.append(f_lo if c < f_lo else (f_hi if c > f_hi else c))
-        best_c = _polish(candidates, ax, ay, a1, a2)
+                # Clamped candidates often land on an end: evaluate each timing once.
+                if f_lo < c < f_hi and c not in candidates:
+                    candidates.append(c)
+        best_c = _polish(candidates, ax, ay, a1, a2, polish_steps)
     return solution_at(problem, best_c, ax, ay, _CLAMPED, c_bounds)
 
 
@@ -181,13 +190,15 @@ def _along_line_c(
     return -s_xi / t
 
 
-def _polish(candidates: list[float], ax: AxisData, ay: AxisData, a1: float, a2: float) -> float:
+def _polish(
+    candidates: list[float], ax: AxisData, ay: AxisData, a1: float, a2: float, steps: int
+) -> float:
     """The best candidate timing, improved by a root search on ``dJ*/dc`` next to it.
 
     ``J*`` is C1 except where the binding end of an axis's interval switches from the box to
     the tolerance, and in practice unimodal: the nearest candidate on the descent side whose
     slope has the opposite sign brackets a local minimum. A fixed number of slope evaluations
-    (``_POLISH_STEPS``) keeps it O(1); the result is kept only if it lowers the cost.
+    (``steps``) keeps it O(1); the result is kept only if it lowers the cost.
     """
     points = sorted((c, *cost_and_slope(c, ax, ay, a1, a2)) for c in candidates)
     best = min(range(len(points)), key=lambda k: points[k][1])
@@ -196,12 +207,12 @@ def _polish(candidates: list[float], ax: AxisData, ay: AxisData, a1: float, a2: 
         right = next((p for p in points[best + 1 :] if p[2] > 0.0), None)
         if right is None:
             return c0
-        x, jx = slope_root(c0, g0, right[0], right[2], ax, ay, a1, a2, _POLISH_STEPS, _POLISH_XTOL)
+        x, jx = slope_root(c0, g0, right[0], right[2], ax, ay, a1, a2, steps, _POLISH_XTOL)
     elif g0 > 0.0:
         left = next((p for p in reversed(points[:best]) if p[2] < 0.0), None)
         if left is None:
             return c0
-        x, jx = slope_root(left[0], left[2], c0, g0, ax, ay, a1, a2, _POLISH_STEPS, _POLISH_XTOL)
+        x, jx = slope_root(left[0], left[2], c0, g0, ax, ay, a1, a2, steps, _POLISH_XTOL)
     else:
         return c0
     return x if jx < j0 else c0

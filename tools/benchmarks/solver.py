@@ -245,10 +245,16 @@ def run_solver_benchmark(
         "seed": seed,
     }
     figures.update(gap_report(problems, analytic, exact))
+    # The same repair without its final root search: what the search buys.
+    bare = gap_report(problems, [solve_analytic(p, polish_steps=0) for p in problems], exact)
+    for key in ("gap_p99", "gap_max", "fraction_within_1pct"):
+        figures[f"{key}_without_root_search"] = bare[key]
     t_analytic = time_per_solve_us(solve_analytic, problems, repeats)
-    t_exact = time_per_solve_us(solve_exact, problems[:timed], 1)
+    t_exact = time_per_solve_us(solve_exact, problems[:timed], repeats)
     slsqp_cases = problems[:slsqp_n]
-    t_slsqp = time_per_solve_us(solve_slsqp, slsqp_cases, 1)
+    # Two calls each: SLSQP takes milliseconds, and a single call would charge it any
+    # scheduler noise, flattering the speed-up.
+    t_slsqp = time_per_solve_us(solve_slsqp, slsqp_cases, 2)
     figures.update(
         {
             "analytic_median_us": float(np.median(t_analytic)),

@@ -45,6 +45,9 @@ def _report(figures: dict[str, object]) -> str:
             f"  analytic-vs-exact relative cost gap: median {f['gap_median']:.2e}, "
             f"p90 {f['gap_p90']:.2e}, p99 {f['gap_p99']:.2e}, max {f['gap_max']:.2e}; "
             f"within 1 %: {100 * f['fraction_within_1pct']:.2f} % of cases",
+            f"  without the repair's final root search: p99 "
+            f"{f['gap_p99_without_root_search']:.2e}, max {f['gap_max_without_root_search']:.2e}, "
+            f"within 1 %: {100 * f['fraction_within_1pct_without_root_search']:.2f} %",
             f"  analytic infeasible where exact is feasible: "
             f"{f['analytic_infeasible_where_exact_feasible']}; analytic answers violating a "
             f"constraint: {f['analytic_constraint_violations']}; no bound active in "
