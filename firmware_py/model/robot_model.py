@@ -10,7 +10,9 @@ Conventions (see also :mod:`firmware_py.model.indexing`):
   quaternions (x, y, z, w), base velocity in pelvis axes. Joint entries are in pinocchio's
   order; :attr:`RobotModel.index` converts from and to Strider's joint order.
 - Frames by name: every link (``pelvis``, ``right_foot`` = the right F/T sensor frame, ...),
-  every joint, and the description's frames (``right_sole``, ``left_sole``, ``imu``).
+  every joint, and the description's frames (``right_sole``, ``left_sole``, ``imu``); the
+  ones used every cycle are ready as ``sole_frame_id`` / ``ft_frame_id`` (by side),
+  ``imu_frame_id`` and ``pelvis_frame_id``.
 - Jacobians are 6 x nv, rows (linear, angular), in LOCAL_WORLD_ALIGNED: the frame origin's
   velocity and the frame's angular velocity, in world axes.
 - Reflected rotor inertia: with ``include_armature`` (default) each actuated joint gets
@@ -56,6 +58,14 @@ class RobotModel:
         self.nv = self.model.nv
         self.total_mass_kg = float(pin.computeTotalMass(self.model))
         self._lower = np.tril_indices(self.nv, -1)
+        d = self.description
+        # The frames the controller uses every cycle, by side ("right", "left").
+        self.sole_frame_id = {foot.side: self.frame_id(foot.sole_frame) for foot in d.feet}
+        self.ft_frame_id = {
+            foot.side: self.frame_id(d.ft_sensor(foot.ft_sensor).frame) for foot in d.feet
+        }
+        self.imu_frame_id = self.frame_id(d.imu.frame)
+        self.pelvis_frame_id = self.frame_id(d.root_link)
 
     # Names -------------------------------------------------------------------------------
 

@@ -61,21 +61,16 @@ def parse_robot_description(text: str, source: str = "strider.toml") -> RobotDes
     chains = top.string_list("chains")
     motor_models = read_motor_models(top.table_at("motor_models"))
     models_by_name = {m.name: m for m in motor_models}
-    links_table = top.table_at("links")
-    assert links_table is not None
-    links = tuple(read_link(link_name, reader) for link_name, reader in links_table.items())
-    joints_table = top.table_at("joints")
-    assert joints_table is not None
+    links = tuple(read_link(name, reader) for name, reader in top.table_at("links").items())
     joints = tuple(
-        read_joint(joint_name, reader, models_by_name, chains)
-        for joint_name, reader in joints_table.items()
+        read_joint(name, reader, models_by_name, chains)
+        for name, reader in top.table_at("joints").items()
     )
     frames = read_frames(top.table_at("frames"))
     imu, ft_sensors = read_sensors(top.table_at("sensors"), joints)
     feet = read_feet(top.table_at("feet"))
     legs = read_legs(top.table_at("legs"))
     standing_table = top.table_at("standing")
-    assert standing_table is not None
     standing = tuple((key, standing_table.number(key)) for key in list(standing_table.table))
     standing_table.finish()
     top.finish()

@@ -30,9 +30,8 @@ from protocol.robot.schema import (
 ZERO3 = (0.0, 0.0, 0.0)
 
 
-def read_motor_models(table: TableReader | None) -> tuple[MotorModel, ...]:
+def read_motor_models(table: TableReader) -> tuple[MotorModel, ...]:
     """``[motor_models."MODEL"]`` entries; MODEL must be a known DYNAMIXEL model name."""
-    assert table is not None
     models = []
     for name, reader in table.items():
         if name not in KNOWN_MOTOR_MODELS:
@@ -94,7 +93,7 @@ def read_link(name: str, reader: TableReader) -> Link:
         shapes.append(
             _read_shape(TableReader(raw, reader.source, reader.key_path(f"shapes[{index}]")))
         )
-    given = reader.table_at("inertia_kgm2", required=False)
+    given = reader.optional_table_at("inertia_kgm2")
     if given is None:
         inertia = inertia_from_shapes(tuple(shapes), mass, com)
     else:
@@ -165,18 +164,14 @@ def read_joint(
     norm = sum(a * a for a in axis) ** 0.5
     if abs(norm - 1.0) > 1e-9:
         raise reader.error("axis", f"must be a unit vector (norm {norm})")
-    limits_table = reader.table_at("limits")
-    motor_table = reader.table_at("motor")
-    assert limits_table is not None and motor_table is not None
-    limits = _read_limits(limits_table)
-    motor = _read_motor(motor_table, models, chains)
+    limits = _read_limits(reader.table_at("limits"))
+    motor = _read_motor(reader.table_at("motor"), models, chains)
     reader.finish()
     return Joint(name, kind, parent, child, xyz, rpy, axis, limits, motor)
 
 
-def read_frames(table: TableReader | None) -> tuple[Frame, ...]:
+def read_frames(table: TableReader) -> tuple[Frame, ...]:
     """``[frames.NAME]``: massless frames fixed to a link."""
-    assert table is not None
     frames = []
     for name, reader in table.items():
         frames.append(
@@ -192,13 +187,12 @@ def read_frames(table: TableReader | None) -> tuple[Frame, ...]:
 
 
 def read_sensors(
-    table: TableReader | None, joints: tuple[Joint, ...]
+    table: TableReader, joints: tuple[Joint, ...]
 ) -> tuple[Imu, tuple[ForceTorqueSensor, ...]]:
     """``[sensors.NAME]``: exactly one IMU and any number of F/T sensors.
 
     An F/T sensor's joint must be a fixed joint; its frame is that joint's child link.
     """
-    assert table is not None
     joints_by_name = {j.name: j for j in joints}
     imus: list[Imu] = []
     fts: list[ForceTorqueSensor] = []
@@ -220,9 +214,8 @@ def read_sensors(
     return imus[0], tuple(fts)
 
 
-def read_feet(table: TableReader | None) -> tuple[Foot, ...]:
+def read_feet(table: TableReader) -> tuple[Foot, ...]:
     """``[feet.SIDE]``: foot link, sole frame, sole size and F/T sensor."""
-    assert table is not None
     feet = []
     for side, reader in table.items():
         feet.append(
@@ -239,9 +232,8 @@ def read_feet(table: TableReader | None) -> tuple[Foot, ...]:
     return tuple(feet)
 
 
-def read_legs(table: TableReader | None) -> tuple[Leg, ...]:
+def read_legs(table: TableReader) -> tuple[Leg, ...]:
     """``[legs.SIDE]``: the six leg joints and the lengths an analytic IK uses."""
-    assert table is not None
     legs = []
     for side, reader in table.items():
         joints = reader.string_list("joints")

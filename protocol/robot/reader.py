@@ -33,9 +33,6 @@ class TableReader:
         """A ConfigError naming the file and ``key``."""
         return ConfigError(f"{self.source}: {self.key_path(key)}: {message}")
 
-    def has(self, key: str) -> bool:
-        return key in self.table
-
     def raw(self, key: str, default: Any = None, *, required: bool = True) -> Any:
         """The value of ``key``; missing keys are errors unless ``required`` is False."""
         self._used.add(key)
@@ -45,23 +42,20 @@ class TableReader:
             return default
         return self.table[key]
 
-    def table_at(self, key: str, *, required: bool = True) -> TableReader | None:
-        """A sub-table reader (None when optional and absent)."""
-        value = self.raw(key, required=required)
-        if value is None:
-            return None
+    def table_at(self, key: str) -> TableReader:
+        """A reader of the (required) sub-table ``key``."""
+        value = self.raw(key)
         if not isinstance(value, dict):
             raise self.error(key, "must be a table")
         return TableReader(value, self.source, self.key_path(key))
 
+    def optional_table_at(self, key: str) -> TableReader | None:
+        """A reader of the sub-table ``key``, or None when it is absent."""
+        return self.table_at(key) if key in self.table else None
+
     def items(self) -> list[tuple[str, TableReader]]:
         """Every (key, sub-table) of a table of tables, in file order."""
-        out = []
-        for key in self.table:
-            sub = self.table_at(key)
-            assert sub is not None
-            out.append((key, sub))
-        return out
+        return [(key, self.table_at(key)) for key in self.table]
 
     def string(self, key: str, default: str | None = None) -> str:
         value = self.raw(key, default, required=default is None)

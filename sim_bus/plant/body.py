@@ -9,7 +9,8 @@ PyBullet conventions handled here, once:
 - Link index i is the child link of joint i; the base is link -1; fixed joints are links too.
 - Joint motors start enabled (velocity control to 0 with a large force): they are disabled
   (VELOCITY_CONTROL, force 0) so the joints are torque-driven.
-- Link damping (0.04 by default) is set to 0: dissipation comes from the modelled friction.
+- Link damping (0.04 by default) is set to 0: dissipation comes from the modelled friction;
+  the joint speed cap (100 rad/s by default) is raised to 1000 rad/s so it never acts.
 - ``URDF_USE_INERTIA_FROM_FILE``: without it PyBullet recomputes inertia from the collision
   shapes.
 
@@ -18,6 +19,10 @@ is added to the driven (child) link's principal moment about the joint axis with
 ``changeDynamics(localInertiaDiagonal=...)`` after loading. It is an approximation: the real
 rotor adds N^2 J only to its own joint's diagonal of the mass matrix, whereas a heavier link
 also weighs on every parent joint with a parallel axis and on the floating base's rotation.
+Standing, it raises the whole body's pitch inertia about its CoM from 4.4 to 9.0 kg m^2 and
+about the soles from 23.5 to 28.1 kg m^2 (+20 %): the plant tips over somewhat more slowly
+than the real robot would. (An exact alternative, a rotor link geared to each joint by a
+JOINT_GEAR constraint, is left for later.)
 It is done after loading rather than in the URDF because the URDF importer zeroes any
 inertia tensor that breaks the triangle inequality, which this one does.
 """
@@ -104,6 +109,13 @@ class RobotBody:
                 )
         for sensor in self.description.ft_sensors:
             client.enableJointForceTorqueSensor(body, self.joint_index[sensor.joint], True)
+            # The reading is in the child's inertial axes; they must be its link axes.
+            orientation = self.local_inertial_orn[self.link_index[sensor.frame] + 1]
+            if abs(abs(orientation[3]) - 1.0) > 1e-12:
+                raise SimBusError(
+                    f"F/T sensor {sensor.name}: the inertia of {sensor.frame} must be diagonal "
+                    "in its link axes (PyBullet reports the wrench in the inertial axes)"
+                )
 
     def _add_inertia_about_axis(
         self, link: int, axis_in_link: tuple[float, float, float], inertia_kgm2: float

@@ -12,7 +12,8 @@ the joint's motor model in the robot description):
 
 with b the viscous coefficient [N m s/rad], F_c the Coulomb torque [N m] and v_s the
 smoothing speed of :class:`PlantConfig` (a smooth sign: no chatter in explicit integration,
-no static friction).
+no static friction). Nothing is clamped here: the torque and current limits belong to the
+emulated motor that drives the joint.
 """
 
 from __future__ import annotations

@@ -60,7 +60,12 @@ class Push:
 
 
 class Plant:
-    """The simulated robot. Create, then ``step()``; ``reset(seed)`` starts over."""
+    """The simulated robot. Create, then ``step()``; ``reset(seed)`` starts over.
+
+    ``joints`` are the actuated joints in Strider's joint order; ``rng`` is the numpy
+    Generator seeded at the last reset; ``body`` is the PyBullet multibody (names, indices)
+    and ``terrain_body_ids`` the ground (first) and the bricks.
+    """
 
     def __init__(
         self,
@@ -270,6 +275,7 @@ class Plant:
     def ft_wrench(self, side: str) -> tuple[np.ndarray, np.ndarray]:
         """Ankle F/T of foot ``side``: force [N] and torque [N m] the foot exerts on the leg,
         at the sensor frame origin, in sensor axes (+z up the leg; standing: ~ +m g / 2)."""
+        self._foot_link(side)
         sensor = self.description.ft_sensor(self.description.foot(side).ft_sensor)
         joint = self.body.joint_index[sensor.joint]
         reading = self.client.getJointState(self.body.body_id, joint)[2]

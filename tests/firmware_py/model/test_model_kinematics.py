@@ -49,6 +49,10 @@ def test_joint_order_maps_by_name(model: RobotModel) -> None:
     ):
         joint = model.model.joints[model.model.getJointId(name)]
         assert (joint.idx_q, joint.idx_v) == (iq, iv)
+    assert model.model.frames[model.sole_frame_id["left"]].name == "left_sole"
+    assert model.model.frames[model.ft_frame_id["right"]].name == "right_foot"
+    assert model.model.frames[model.imu_frame_id].name == "imu"
+    assert model.model.frames[model.pelvis_frame_id].name == "pelvis"
     q = model.neutral_configuration()
     model.index.joints_into_q(np.arange(20.0), q)
     assert np.array_equal(model.index.joints_from_q(q, np.zeros(20)), np.arange(20.0))
