@@ -46,7 +46,7 @@ REFINED_MINIMA = 4  # local minima of the grid refined by Brent
 
 
 def solve_exact(problem: StepTimingProblem) -> StepTimingSolution:
-    """The global optimum of eq. 7 to about 1e-15 relative in cost (the reference solver)."""
+    """The global optimum of eq. 7, better than 1e-12 relative in cost (the reference solver)."""
     ax, ay = axes_of(problem)
     a1, a2 = problem.weights
     t_min, t_max = problem.remaining_time_bounds
