@@ -17,8 +17,10 @@ The file format itself is documented in :mod:`protocol.robot.loader` and in the 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, TypeVar
 
 Vector3 = tuple[float, float, float]
+_Item = TypeVar("_Item")
 
 # DYNAMIXEL PRO(-R) model names a robot description may use. A plain list, so that this
 # package does not depend on ``protocol.tables`` (the control tables, written separately).
@@ -248,33 +250,29 @@ class RobotDescription:
 
     def joint(self, name: str) -> Joint:
         """The joint called ``name`` (KeyError if there is none)."""
-        for joint in self.joints:
-            if joint.name == name:
-                return joint
-        raise KeyError(name)
+        return _find(self.joints, "name", name)
 
     def link(self, name: str) -> Link:
         """The link called ``name`` (KeyError if there is none)."""
-        for link in self.links:
-            if link.name == name:
-                return link
-        raise KeyError(name)
+        return _find(self.links, "name", name)
 
     def foot(self, side: str) -> Foot:
         """The foot on ``side`` ("right" or "left")."""
-        for foot in self.feet:
-            if foot.side == side:
-                return foot
-        raise KeyError(side)
+        return _find(self.feet, "side", side)
 
     def ft_sensor(self, name: str) -> ForceTorqueSensor:
         """The F/T sensor called ``name``."""
-        for sensor in self.ft_sensors:
-            if sensor.name == name:
-                return sensor
-        raise KeyError(name)
+        return _find(self.ft_sensors, "name", name)
 
     def standing_positions(self) -> tuple[float, ...]:
         """The standing posture [rad], one value per actuated joint in joint order."""
         table = dict(self.standing_positions_rad)
         return tuple(table.get(name, 0.0) for name in self.joint_names)
+
+
+def _find(items: tuple[_Item, ...], attribute: str, value: Any) -> _Item:
+    """The first item whose ``attribute`` equals ``value`` (KeyError if none)."""
+    for item in items:
+        if getattr(item, attribute) == value:
+            return item
+    raise KeyError(value)
