@@ -1,0 +1,276 @@
+"""One emulated DYNAMIXEL motor: control table, instruction semantics, motor model.
+
+A :class:`Device` executes the instructions addressed to it (the chain decides who is
+addressed, whether a reply goes out and in which order) and returns an :class:`Outcome`:
+the ERR byte of its status (error number 1..7, with the alert bit 0x80 while Hardware Error
+Status is non-zero) and the reply data. Rules beyond the table checks of
+:mod:`sim_bus.dxl.memory`:
+
+* Reg Write checks and stores one pending write (Registered Instruction = 1); Action executes
+  it (checked again) and clears it; Action with nothing pending is an Instruction Error.
+* Reboot: RAM back to its initial values (torque off, Status Return Level 2...), Hardware
+  Error Status and the pending write cleared, Goal Position = Present Position. EEPROM kept.
+* Factory Reset 0xFF / 0x01 / 0x02: EEPROM to the table's initial values (keeping the ID, or
+  the ID and the Baud Rate), then reboot. (The chain refuses 0xFF on broadcast.)
+* Clear (multi-turn reset, ``01 44 58 4C 22``): Result Fail while moving; other parameters are
+  a Data Range Error; Instruction Error if ``supports_clear`` is off.
+* Control Table Backup (P series): store / restore the EEPROM area; Result Fail with torque on
+  or (restore) without a stored backup; restore reboots. PRO-R: Instruction Error.
+* Hardware errors (injected, or detected: overheating, input voltage) are latched in Hardware
+  Error Status until Reboot; bits enabled in Shutdown drop the torque, and Torque Enable = 1 is
+  then refused with Result Fail (a choice: the manual only says "recover by Reboot").
+* A write to ID or Baud Rate takes effect at once; the reply still carries the old ID.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from protocol import tables
+from protocol.dxl import ErrorNumber, FactoryResetOption
+from protocol.dxl.constants import CLEAR_MULTI_TURN_PARAMS
+from protocol.tables import Model
+from sim_bus.dxl.config import DeviceConfig
+from sim_bus.dxl.errors import DxlSimError
+from sim_bus.dxl.joint_model import JointModel, JointModelConfig
+from sim_bus.dxl.memory import OK, ControlMemory
+from sim_bus.dxl.motor import MotorModel
+from sim_bus.joint import Joint
+
+ALERT = 0x80
+
+
+@dataclass(frozen=True, slots=True)
+class Outcome:
+    """What a device answers: the whole ERR byte and the data bytes."""
+
+    error: int
+    data: bytes = b""
+
+
+def gear_ratio_of(model: Model) -> float:
+    """The model's gear ratio (or its documented assumption); DxlSimError if unknown."""
+    ratio = model.gear_ratio or model.assumed_value("gear_ratio")
+    if ratio is None:
+        raise DxlSimError(f"model {model.name}: gear ratio unknown; give a JointModelConfig")
+    return ratio
+
+
+class Device:
+    """An emulated motor with ID ``dxl_id`` (see the module docstring).
+
+    ``joint``: what the motor drives (a physics-plant joint); by default the motor owns and
+    integrates a :class:`JointModel` built from ``joint_config``. ``baud_bps`` and
+    ``return_delay_raw`` set the Baud Rate and Return Delay Time registers as a configured
+    robot has them (the factory values stay the table's). ``rng`` draws the sensor noise.
+    """
+
+    def __init__(
+        self,
+        model: Model | str,
+        dxl_id: int,
+        *,
+        config: DeviceConfig | None = None,
+        joint: Joint | None = None,
+        joint_config: JointModelConfig | None = None,
+        rng: np.random.Generator | None = None,
+        baud_bps: int = 1_000_000,
+        return_delay_raw: int | None = None,
+    ) -> None:
+        self.model = tables.model(model) if isinstance(model, str) else model
+        self.config = config or DeviceConfig()
+        family = self.model.family
+        self.memory = ControlMemory(
+            self.model,
+            firmware=self.config.firmware(family),
+            undefined_read=self.config.undefined_read,
+        )
+        self._configure(dxl_id, baud_bps, return_delay_raw)
+        owns = joint is None
+        if joint is None:
+            joint = JointModel(
+                joint_config or JointModelConfig(gear_ratio=gear_ratio_of(self.model))
+            )
+        self.joint = joint
+        self.motor = MotorModel(
+            self.memory, self.config, joint, rng or np.random.default_rng(dxl_id), owns_joint=owns
+        )
+        self.fast_read = self.config.fast_read(family)
+        self.backup_supported = self.config.backup(family)
+        self._step_ns = round(1e9 / self.config.control_rate_hz)
+        self._pending_ns = 0
+        self._registered: tuple[int, bytes] | None = None
+        self._backup: bytes | None = None
+        self.boot()
+
+    def _configure(self, dxl_id: int, baud_bps: int, return_delay_raw: int | None) -> None:
+        if not 0 <= dxl_id <= 252:
+            raise DxlSimError(f"model {self.model.name}: ID {dxl_id} outside 0..252")
+        try:
+            baud_value = self.model.baud_value(baud_bps)
+        except LookupError as exc:
+            raise DxlSimError(str(exc)) from None
+        self.memory.set("id", dxl_id)
+        self.memory.set("baud_rate", baud_value)
+        if return_delay_raw is not None:
+            if not self.memory.item("return_delay_time").in_range(return_delay_raw):
+                raise DxlSimError(f"ID {dxl_id}: Return Delay Time {return_delay_raw} out of range")
+            self.memory.set("return_delay_time", return_delay_raw)
+
+    # --- state seen by the chain ------------------------------------------------------
+    @property
+    def dxl_id(self) -> int:
+        """The ID register (address 7)."""
+        return self.memory.data[7]
+
+    @property
+    def baud_bps(self) -> int | None:
+        """The bit rate the Baud Rate register selects (``None`` if undefined)."""
+        return self.model.baud_bps(self.memory.data[8])
+
+    @property
+    def return_delay_s(self) -> float:
+        """Return Delay Time [s] (2 us per LSB) plus the configured turnaround."""
+        return self.memory.data[9] * 2e-6 + self.config.turnaround_s
+
+    @property
+    def status_return_level(self) -> int:
+        return self.memory.get("status_return_level")
+
+    @property
+    def hardware_error_status(self) -> int:
+        return self.memory.get("hardware_error_status")
+
+    @property
+    def torque_on(self) -> bool:
+        return self.memory.get("torque_enable") == 1
+
+    def status(self, error: int = OK, data: bytes = b"") -> Outcome:
+        """An outcome with the alert bit added while a hardware error is latched."""
+        return Outcome(error | (ALERT if self.hardware_error_status else 0), data)
+
+    def attach_joint(self, joint: Joint) -> None:
+        """Drive ``joint`` (e.g. a physics-plant joint, integrated by the plant) from now on."""
+        self.joint = joint
+        self.motor.joint = joint
+        self.motor.owns_joint = False
+        self.motor.reset_loops()
+
+    # --- time ---------------------------------------------------------------------------
+    def advance(self, dt_s: float) -> None:
+        """Run the motor (and its own joint) for ``dt_s`` [s] in whole control steps."""
+        self._pending_ns += round(dt_s * 1e9)
+        steps, self._pending_ns = divmod(self._pending_ns, self._step_ns)
+        dt = self._step_ns * 1e-9
+        for _ in range(steps):
+            self.motor.step(dt)
+            detected = self.motor.detected_errors
+            if detected & ~self.hardware_error_status:
+                self.raise_hardware_error(detected)
+
+    def raise_hardware_error(self, bits: int) -> None:
+        """Latch ``bits`` in Hardware Error Status; shutdown bits drop the torque."""
+        status = self.hardware_error_status | (bits & 0xFF)
+        self.memory.set("hardware_error_status", status)
+        if status & self.memory.get("shutdown"):
+            self.memory.set("torque_enable", 0)
+            self.motor.reset_loops()
+
+    def boot(self) -> None:
+        """Power-on / Reboot state (see the module docstring)."""
+        self.memory.reset("RAM")
+        self._registered = None
+        self.motor.reset_loops()
+        goal = self.memory.item("goal_position")
+        self.memory.set("goal_position", max(goal.min, min(goal.max, self.motor.position_ticks())))
+        if self.memory.has("backup_ready"):
+            self.memory.set("backup_ready", int(self._backup is not None))
+
+    # --- instructions -------------------------------------------------------------------
+    def ping(self) -> Outcome:
+        """Model number (2 bytes, little-endian) and firmware version."""
+        return self.status(OK, bytes(self.memory.data[0:2]) + bytes(self.memory.data[6:7]))
+
+    def read(self, address: int, length: int) -> Outcome:
+        self.motor.refresh()
+        error, data = self.memory.read(address, length)
+        return self.status(error, data)
+
+    def _plan(self, address: int, data: bytes) -> tuple[int, list]:
+        mode = self.memory.get("operating_mode")
+        error, plan = self.memory.plan_write(
+            address, data, torque_on=self.torque_on, position_limited=mode == 3
+        )
+        if error:
+            return error, plan
+        shutdown = self.hardware_error_status & self.memory.get("shutdown")
+        if shutdown and any(it.name == "torque_enable" and v == 1 for it, v in plan):
+            return ErrorNumber.RESULT_FAIL, []
+        return OK, plan
+
+    def write(self, address: int, data: bytes) -> Outcome:
+        error, plan = self._plan(address, data)
+        if error:
+            return self.status(error)
+        self.memory.commit(plan)
+        if any(it.name in ("torque_enable", "operating_mode") for it, _ in plan):
+            self.motor.reset_loops()
+        return self.status()
+
+    def reg_write(self, address: int, data: bytes) -> Outcome:
+        error, _ = self._plan(address, data)
+        if error:
+            return self.status(error)
+        self._registered = (address, bytes(data))
+        self.memory.set("registered_instruction", 1)
+        return self.status()
+
+    def action(self) -> Outcome:
+        if self._registered is None:
+            return self.status(ErrorNumber.INSTRUCTION)
+        address, data = self._registered
+        self._registered = None
+        self.memory.set("registered_instruction", 0)
+        return self.write(address, data)
+
+    def reboot(self) -> Outcome:
+        self.memory.set("hardware_error_status", 0)
+        self.boot()
+        return self.status()
+
+    def factory_reset(self, option: int) -> Outcome:
+        keep = {FactoryResetOption.ALL: (), FactoryResetOption.ALL_EXCEPT_ID: ("id",)}
+        names = keep.get(FactoryResetOption(option), ("id", "baud_rate"))
+        self.memory.reset("EEPROM", frozenset(names))
+        return self.reboot()
+
+    def clear(self, params: bytes) -> Outcome:
+        if not self.config.supports_clear:
+            return self.status(ErrorNumber.INSTRUCTION)
+        if params != CLEAR_MULTI_TURN_PARAMS:
+            return self.status(ErrorNumber.DATA_RANGE)
+        self.motor.refresh()
+        if self.memory.get("moving"):
+            return self.status(ErrorNumber.RESULT_FAIL)
+        self.motor.clear_turns()
+        return self.status()
+
+    def backup(self, restore: bool) -> Outcome:
+        if not self.backup_supported:
+            return self.status(ErrorNumber.INSTRUCTION)
+        if self.torque_on or (restore and self._backup is None):
+            return self.status(ErrorNumber.RESULT_FAIL)
+        eeprom = [it for it in self.model.table if it.eeprom and it.writable]
+        if not restore:
+            self._backup = bytes(self.memory.data)
+            self.memory.set("backup_ready", 1)
+            return self.status()
+        saved = self._backup or b""
+        for it in eeprom:
+            self.memory.data[it.address : it.end] = saved[it.address : it.end]
+        return self.reboot()
+
+    def __repr__(self) -> str:
+        return f"Device({self.model.name!r}, id={self.dxl_id})"

@@ -1,0 +1,165 @@
+"""The control-table memory of one emulated motor, and the device's read/write rules.
+
+The memory is a ``bytearray`` of the model's table size, laid out by ``protocol.tables`` data.
+Initial values come from the table (``initial``, else the documented ``assumed_initial``);
+items whose initial value no source gives are filled so that the emulator runs: limit items
+(``*_limit``, e.g. PRO-R Acceleration Limit) with their range maximum (no limit), Firmware
+Version with the configured byte, everything else with 0 (present values are written by the
+motor model before every read, Goal Position is set to Present Position at boot).
+
+Rules (dynamixel.md 1.6, 1.7, 3.1), checked for a whole Write before any byte is stored:
+
+1. Access Error (7): a byte past the table, an undefined byte, a read-only item, or an EEPROM
+   item while Torque Enable is 1;
+2. Data Length Error (5): an item only partly covered by the write (2 bytes of a 4-byte item);
+3. Data Range Error (4): a value outside the item's static range or list of values;
+4. Data Limit Error (6): a value outside its limit item (Goal Torque vs Torque Limit, Goal
+   Position vs the position limits, which apply in position mode 3 only).
+
+Indirect Data n reads and writes the byte at the address held in Indirect Address n (one level;
+the rules above apply to the target item). Reads: past the table is an Access Error; undefined
+bytes read as zeros or give an Access Error (``DeviceConfig.undefined_read``).
+"""
+
+from __future__ import annotations
+
+from protocol.dxl import ErrorNumber
+from protocol.tables import Item, Model
+from sim_bus.dxl.config import UndefinedRead
+
+OK = 0
+
+
+def initial_image(model: Model, firmware: int) -> bytearray:
+    """The table's bytes after a factory reset (see the module docstring for the fills)."""
+    image = bytearray(model.table.size)
+    for item in model.table:
+        value = item.initial_value()
+        if value is None:
+            if item.name.endswith("_limit"):
+                value = item.max
+            elif item.name == "firmware_version":
+                value = firmware
+            else:
+                value = 0
+        item.pack_into(image, item.address, value)
+    return image
+
+
+class ControlMemory:
+    """Table bytes plus the checks a real motor applies (see the module docstring)."""
+
+    def __init__(self, model: Model, *, firmware: int, undefined_read: UndefinedRead) -> None:
+        self.model = model
+        self.size = model.table.size
+        self.undefined_zeros = undefined_read == "zeros"
+        self.factory = initial_image(model, firmware)
+        self.data = bytearray(self.factory)
+        #: Bumped by every stored write; the motor model re-reads its parameters when it moves.
+        self.version = 0
+        self._defined = bytes(0 if model.table.item_at(a) is None else 1 for a in range(self.size))
+        data_items = [it for it in model.table if it.name.startswith("indirect_data_")]
+        addr_items = [it for it in model.table if it.name.startswith("indirect_address_")]
+        self._ind_start = min((it.address for it in data_items), default=0)
+        self._ind_end = self._ind_start + len(data_items)
+        self._ind_addr_start = min((it.address for it in addr_items), default=0)
+
+    def item(self, name: str) -> Item:
+        """The model's item called ``name``."""
+        return self.model.item(name)
+
+    def get(self, name: str) -> int:
+        """Raw value of item ``name``."""
+        item = self.model.item(name)
+        return item.decode(self.data, item.address)
+
+    def set(self, name: str, value: int) -> None:
+        """Store a raw value without any rule (the device itself, or a test, does this)."""
+        item = self.model.item(name)
+        item.pack_into(self.data, item.address, value)
+        self.version += 1
+
+    def has(self, name: str) -> bool:
+        """Whether the model's table has item ``name``."""
+        return name in self.model.table
+
+    def reset(self, area: str, keep: frozenset[str] = frozenset()) -> None:
+        """Restore the factory values of every item in ``area`` ("RAM"/"EEPROM") but ``keep``."""
+        for item in self.model.table:
+            if item.area == area and item.name not in keep:
+                self.data[item.address : item.end] = self.factory[item.address : item.end]
+        self.version += 1
+
+    def _target(self, address: int) -> int:
+        """The address a byte access really touches (Indirect Data -> its Indirect Address)."""
+        if self._ind_start <= address < self._ind_end:
+            at = self._ind_addr_start + 2 * (address - self._ind_start)
+            return self.data[at] | self.data[at + 1] << 8
+        return address
+
+    def read(self, address: int, length: int) -> tuple[int, bytes]:
+        """``(error number, data)`` of a Read; data is empty on error."""
+        end = address + length
+        if address < 0 or length < 1 or end > self.size:
+            return ErrorNumber.ACCESS, b""
+        direct = end <= self._ind_start or address >= self._ind_end
+        if direct and self._defined.find(0, address, end) < 0:
+            return OK, bytes(self.data[address:end])
+        out = bytearray(length)
+        for i in range(length):
+            at = self._target(address + i)
+            if 0 <= at < self.size and self._defined[at]:
+                out[i] = self.data[at]
+            elif not self.undefined_zeros:
+                return ErrorNumber.ACCESS, b""
+        return OK, bytes(out)
+
+    def plan_write(
+        self, address: int, data: bytes, *, torque_on: bool, position_limited: bool
+    ) -> tuple[int, list[tuple[Item, int]]]:
+        """``(error number, [(item, new raw value)...])`` of a Write, nothing stored yet."""
+        if address < 0 or address + len(data) > self.size or not data:
+            return ErrorNumber.ACCESS, []
+        staged: dict[str, tuple[Item, bytearray, int]] = {}
+        for i, byte in enumerate(data):
+            at = self._target(address + i)
+            item = self.model.table.item_at(at)
+            if item is None or not item.can_write(torque_on):
+                return ErrorNumber.ACCESS, []
+            _, buf, mask = staged.get(item.name) or (
+                item,
+                bytearray(self.data[item.address : item.end]),
+                0,
+            )
+            buf[at - item.address] = byte
+            staged[item.name] = (item, buf, mask | 1 << (at - item.address))
+        if any(mask != (1 << item.size) - 1 for item, _, mask in staged.values()):
+            return ErrorNumber.DATA_LENGTH, []
+        values = {name: item.decode(buf) for name, (item, buf, _) in staged.items()}
+        plan = [(item, values[name]) for name, (item, _, _) in staged.items()]
+        if any(not item.in_range(value) for item, value in plan):
+            return ErrorNumber.DATA_RANGE, []
+        for item, value in plan:
+            if item.name == "goal_position" and not position_limited:
+                continue
+            low = self._bound(item.limit_min, values, item.min)
+            high = self._bound(item.limit_max, values, item.max)
+            if not low <= value <= high:
+                return ErrorNumber.DATA_LIMIT, []
+        return OK, plan
+
+    def _bound(self, ref: str | None, pending: dict[str, int], default: int) -> int:
+        """Value of a limit reference like ``"-torque_limit"`` (pending writes count)."""
+        if ref is None:
+            return default
+        name = ref.lstrip("-")
+        value = pending.get(name)
+        if value is None:
+            value = self.get(name)
+        return -value if ref.startswith("-") else value
+
+    def commit(self, plan: list[tuple[Item, int]]) -> None:
+        """Store the values of a checked plan."""
+        for item, value in plan:
+            item.pack_into(self.data, item.address, value)
+        self.version += 1

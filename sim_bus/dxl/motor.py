@@ -1,0 +1,235 @@
+"""The physics and firmware loops inside one emulated motor, stepped at its control rate.
+
+Per step (``dt`` = 1 ms by default): the coil current is computed for the operating mode,
+clamped, turned into output torque ``tau = Kt * efficiency * i`` on the :class:`Joint`, the
+joint is integrated if the motor owns it, and the thermal model advances.
+
+* Mode 0 (torque/current): ``i = Goal Torque|Goal Current``, clamped by Torque/Current Limit.
+* Mode 1 (velocity): velocity PI on Goal Velocity (clamped by Velocity Limit).
+* Modes 3/4 (position, extended position): the profile (:mod:`sim_bus.dxl.profile`) moves a
+  reference toward Goal Position; position PID -> velocity setpoint (capped by Goal Velocity on
+  PRO-R if non-zero, else Velocity Limit) -> velocity PI -> current, capped by Goal Torque on
+  PRO-R if non-zero, else Torque/Current Limit; the integrator stops while the current is
+  saturated. Gains are the table's registers times :class:`sim_bus.dxl.config.LoopScaling`.
+* Mode 16 (P-series PWM): a crude stand-in, ``i = Goal PWM / PWM Limit * Current Limit``;
+  Present PWM reports ``i / Current Limit * PWM Limit`` in every mode (no winding model).
+
+Torque off: no current (the joint coasts). :meth:`MotorModel.refresh` writes the present
+registers: encoder ticks quantised at the model's resolution (plus Homing Offset), velocity in
+the model's LSB, current with seeded Gaussian noise, input voltage, temperature, Moving.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from protocol import tables
+from protocol.errors import ProtocolError
+from sim_bus.dxl.config import DeviceConfig
+from sim_bus.dxl.errors import DxlSimError
+from sim_bus.dxl.memory import ControlMemory
+from sim_bus.dxl.profile import profile_step
+from sim_bus.joint import Joint
+
+BIT_INPUT_VOLTAGE = 0x01
+BIT_OVERHEATING = 0x04
+_INF = math.inf
+
+
+def _clamp(value: float, limit: float) -> float:
+    return -limit if value < -limit else (limit if value > limit else value)
+
+
+class MotorModel:
+    """Control loops, electrical and thermal state of one motor (see the module docstring)."""
+
+    def __init__(
+        self,
+        memory: ControlMemory,
+        config: DeviceConfig,
+        joint: Joint,
+        rng: np.random.Generator,
+        *,
+        owns_joint: bool,
+    ) -> None:
+        model = memory.model
+        self.mem, self.config, self.joint, self.rng = memory, config, joint, rng
+        self.owns_joint = owns_joint
+        self.pro_r = model.family == "pro_r"
+        self.goal_current_name = model.goal_current_name
+        self.limit_name = "torque_limit" if self.pro_r else "current_limit"
+        try:
+            self.kt = model.torque_constant(config.torque_constant_nm_per_a)
+            self.i_scale = model.si_scale(self.goal_current_name)
+            self.v_scale = model.si_scale("present_velocity")
+            self.a_scale = model.si_scale(
+                "goal_acceleration" if self.pro_r else "profile_acceleration"
+            )
+        except ProtocolError as exc:
+            raise DxlSimError(f"model {model.name} cannot be emulated: {exc}") from None
+        self.tick_rad = tables.rad_per_tick(model.resolution)
+        self.resolution = model.resolution
+        self.scaling = config.scaling(model.family)
+        self._items = {name: model.item(name) for name in self._present_names(memory)}
+        self.current_a = 0.0
+        self.temperature_c = config.ambient_temperature_c
+        self.voltage_v = config.supply_voltage_v
+        self.turn_offset_ticks = 0
+        self.time_s = 0.0
+        self.detected_errors = 0
+        self.reset_loops()
+        self._version = -1
+
+    @staticmethod
+    def _present_names(memory: ControlMemory) -> list[str]:
+        names = ["present_position", "present_velocity", "present_current"]
+        names += ["present_input_voltage", "present_temperature", "moving"]
+        extra = ["realtime_tick", "moving_status", "present_pwm"]
+        extra += ["velocity_trajectory", "position_trajectory"]
+        return names + [n for n in extra if memory.has(n)]
+
+    def reset_loops(self) -> None:
+        """Forget integrators and profile: the reference restarts at the joint's position."""
+        self.ref_rad = self.joint.position()
+        self.ref_rad_s = 0.0
+        self.profiling = False
+        self.int_velocity = 0.0
+        self.int_position = 0.0
+
+    # --- parameters from the table, re-read only after a write ------------------------
+    def _load(self) -> None:
+        get, cfg = self.mem.get, self.scaling
+        self.mode = get("operating_mode")
+        self.torque_on = get("torque_enable") == 1
+        self.i_limit = get(self.limit_name) * self.i_scale
+        self.goal_i = get(self.goal_current_name) * self.i_scale
+        self.v_limit = get("velocity_limit") * self.v_scale
+        self.goal_w = get("goal_velocity") * self.v_scale
+        self.homing = get("homing_offset")
+        self.goal_rad = (
+            get("goal_position") - self.homing + self.turn_offset_ticks
+        ) * self.tick_rad
+        self.kvp = get("velocity_p_gain") * cfg.velocity_p
+        self.kvi = get("velocity_i_gain") * cfg.velocity_i
+        self.kpp = get("position_p_gain") * cfg.position_p
+        if self.pro_r:
+            accel = get("goal_acceleration") * self.a_scale
+            on = accel > 0.0 and self.goal_w != 0.0
+            self.prof_v, self.prof_a = (abs(self.goal_w), accel) if on else (_INF, _INF)
+            self.v_cap = abs(self.goal_w) or self.v_limit
+            self.i_cap = min(abs(self.goal_i), self.i_limit) if self.goal_i else self.i_limit
+            self.kpi = self.kpd = 0.0
+            self.pwm = self.pwm_limit = 0.0
+        else:
+            self.prof_v = get("profile_velocity") * self.v_scale or _INF
+            self.prof_a = get("profile_acceleration") * self.a_scale or _INF
+            self.v_cap, self.i_cap = self.v_limit, self.i_limit
+            self.kpi = get("position_i_gain") * cfg.position_i
+            self.kpd = get("position_d_gain") * cfg.position_d
+            self.pwm_limit = get("pwm_limit")
+            self.pwm = get("goal_pwm") / self.pwm_limit if self.pwm_limit else 0.0
+        self.temp_limit = get("temperature_limit")
+        self.volt_range = (get("min_voltage_limit") * 0.1, get("max_voltage_limit") * 0.1)
+        self.moving_threshold = get("moving_threshold")
+
+    # --- one control step ------------------------------------------------------------
+    def step(self, dt_s: float) -> None:
+        """Advance the loops, the joint (if owned) and the thermal model by ``dt_s`` [s]."""
+        if self._version != self.mem.version:
+            self._load()
+            self._version = self.mem.version
+        if not self.torque_on:
+            current = 0.0
+            self.reset_loops()
+        elif self.mode == 0:
+            current = _clamp(self.goal_i, self.i_limit)
+        elif self.mode == 16:
+            current = _clamp(self.pwm, 1.0) * self.i_limit
+        elif self.mode == 1:
+            current = self._velocity_loop(_clamp(self.goal_w, self.v_limit), dt_s)
+        else:
+            current = self._velocity_loop(self._position_loop(dt_s), dt_s)
+        self.current_a = current
+        self.joint.apply_torque(self.kt * self.config.gear_efficiency * current)
+        if self.owns_joint:
+            self.joint.step(dt_s)  # type: ignore[attr-defined]
+        self._thermal(dt_s)
+        self.time_s += dt_s
+
+    def _position_loop(self, dt_s: float) -> float:
+        self.ref_rad, self.ref_rad_s, self.profiling = profile_step(
+            self.ref_rad, self.ref_rad_s, self.goal_rad, self.prof_v, self.prof_a, dt_s
+        )
+        error = self.ref_rad - self.joint.position()
+        self.int_position += error * dt_s
+        command = self.kpp * error + self.kpi * self.int_position - self.kpd * self.joint.velocity()
+        return _clamp(command, self.v_cap)
+
+    def _velocity_loop(self, setpoint_rad_s: float, dt_s: float) -> float:
+        error = setpoint_rad_s - self.joint.velocity()
+        current = self.kvp * error + self.kvi * (self.int_velocity + error * dt_s)
+        if abs(current) <= self.i_cap:
+            self.int_velocity += error * dt_s  # anti-windup: integrate only when unsaturated
+            return current
+        return _clamp(self.kvp * error + self.kvi * self.int_velocity, self.i_cap)
+
+    def _thermal(self, dt_s: float) -> None:
+        cfg = self.config
+        steady = cfg.ambient_temperature_c + cfg.heating_c_per_a2 * self.current_a**2
+        self.temperature_c += dt_s / cfg.thermal_time_constant_s * (steady - self.temperature_c)
+        self.voltage_v = cfg.supply_voltage_v - cfg.supply_resistance_ohm * abs(self.current_a)
+        errors = BIT_OVERHEATING if self.temperature_c > self.temp_limit else 0
+        low, high = self.volt_range
+        if not low <= self.voltage_v <= high:
+            errors |= BIT_INPUT_VOLTAGE
+        self.detected_errors = errors
+
+    # --- registers ----------------------------------------------------------------------
+    def position_ticks(self) -> int:
+        """Present Position as the encoder reports it [pulse]."""
+        ticks = round(self.joint.position() / self.tick_rad)
+        return ticks + self.mem.get("homing_offset") - self.turn_offset_ticks
+
+    def clear_turns(self) -> None:
+        """Clear (0x10): bring Present Position within one turn; Goal Position follows."""
+        ticks = self.position_ticks()
+        half = self.resolution // 2
+        wrapped = (ticks + half) % self.resolution - half
+        shift = ticks - wrapped
+        self.turn_offset_ticks += shift
+        goal = self.mem.item("goal_position")
+        self.mem.set(
+            "goal_position", max(goal.min, min(goal.max, self.mem.get("goal_position") - shift))
+        )
+
+    def refresh(self) -> None:
+        """Write the present registers into the table (before a read)."""
+        if self._version != self.mem.version:
+            self._load()
+            self._version = self.mem.version
+        cfg, rng = self.config, self.rng
+        velocity = round(self.joint.velocity() / self.v_scale)
+        moving = abs(velocity) > self.moving_threshold or self.profiling
+        duty = self.current_a / self.i_limit if self.i_limit else 0.0
+        noise_a = cfg.current_noise_a * rng.standard_normal() if cfg.current_noise_a else 0.0
+        noise_v = cfg.voltage_noise_v * rng.standard_normal() if cfg.voltage_noise_v else 0.0
+        values = {
+            "present_position": self.position_ticks(),
+            "present_velocity": velocity,
+            "present_current": round((self.current_a + noise_a) / self.i_scale),
+            "present_input_voltage": round((self.voltage_v + noise_v) * 10.0),
+            "present_temperature": round(self.temperature_c),
+            "moving": int(moving),
+            "realtime_tick": int(self.time_s * 1000.0) % 32768,
+            "moving_status": (2 if self.profiling else 0) | (0 if moving else 1),
+            "present_pwm": round(duty * self.pwm_limit),
+            "velocity_trajectory": round(self.ref_rad_s / self.v_scale),
+            "position_trajectory": round(self.ref_rad / self.tick_rad)
+            + self.homing
+            - self.turn_offset_ticks,
+        }
+        data = self.mem.data
+        for name, item in self._items.items():
+            item.pack_into(data, item.address, max(item.min, min(item.max, values[name])))

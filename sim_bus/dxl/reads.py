@@ -1,0 +1,119 @@
+"""Group instructions on a chain: Sync/Bulk Write, Sync/Bulk Read and their Fast variants.
+
+* Sync/Bulk Write: every listed motor that hears the bus executes its write; nobody replies.
+* Sync/Bulk Read: each listed motor answers with an ordinary status, strictly in list order,
+  after its own Return Delay Time. A motor that is missing, unplugged, at Status Return Level
+  0 or whose reply is dropped stalls every motor after it: they wait for a status packet that
+  never comes (as ROBOTIS describes real hardware, DynamixelSDK#364).
+* Fast Sync/Bulk Read: one combined packet (``protocol.dxl.build_fast_reply``: ID 0xFE, one
+  ``ERR ID DATA CRC`` segment per motor, running CRCs, no stuffing). Each motor appends its
+  segment after the previous one, so the packet ends where the first missing, silent or
+  dropped motor would have started: a truncated packet whose final CRC cannot match. A motor
+  without fast reads (PRO-R) breaks the packet there too, and answers an ordinary Instruction
+  Error status after it if its ``fast_read_unsupported`` is ``"instruction_error"``. A segment
+  whose read failed (e.g. Access Error) carries the ERR byte and zero data of the asked length.
+  Only the first contributor's Return Delay Time counts unless ``fast_delay_compounds``.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from protocol.dxl import ErrorNumber, build_fast_reply
+from sim_bus.dxl.wire import FAST_REPLY_OVERHEAD, WireClock
+
+if TYPE_CHECKING:
+    from sim_bus.dxl.chain import Chain
+
+#: The Status Return Level at which reads are answered.
+READ_LEVEL = 1
+
+
+def group_write(chain: Chain, items: list[tuple[int, int, bytes]]) -> None:
+    """``(id, address, data)`` writes executed without replies."""
+    listening = chain.listeners()
+    for dxl_id, address, data in items:
+        for device in listening.get(dxl_id, []):
+            if not chain.decide(device).absent:
+                device.write(address, data)
+
+
+def group_read(
+    chain: Chain, wire: WireClock, items: list[tuple[int, int, int]], fast: bool
+) -> None:
+    """Answer ``(id, address, length)`` reads in list order (see the module docstring)."""
+    if fast:
+        _fast_read(chain, wire, items)
+        return
+    listening = chain.listeners()
+    for dxl_id, address, length in items:
+        devices = listening.get(dxl_id)
+        if not devices:
+            return  # nobody answers: the rest of the chain waits for ever
+        device = devices[0]
+        decision = chain.decide(device)
+        if decision.absent:
+            return
+        outcome = device.read(address, length)
+        if not chain.send(wire, device, dxl_id, outcome, decision, READ_LEVEL):
+            return
+
+
+def _fast_read(chain: Chain, wire: WireClock, items: list[tuple[int, int, int]]) -> None:
+    listening = chain.listeners()
+    segments: list[tuple[int, int, bytes]] = []
+    corrupt: list[int] = []
+    refusals = []
+    delay = pauses = 0.0
+    broken = False
+    for dxl_id, address, length in items:
+        devices = listening.get(dxl_id)
+        decision = chain.decide(devices[0]) if devices else None
+        if not devices or decision is None or decision.absent:
+            broken = True
+            continue
+        device = devices[0]
+        if not device.fast_read:
+            broken = True
+            if device.config.fast_read_unsupported == "instruction_error":
+                refusals.append((device, decision))
+            continue
+        if broken:
+            continue
+        outcome = device.read(address, length)
+        if device.status_return_level < READ_LEVEL or decision.drop:
+            broken = True
+            continue
+        data = outcome.data if len(outcome.data) == length else bytes(length)
+        if decision.corrupt:
+            corrupt.append(len(segments))
+        if segments:
+            pauses += decision.delay_s + (
+                device.return_delay_s if chain.fast_delay_compounds else 0.0
+            )
+        else:
+            delay = device.return_delay_s + decision.delay_s
+        segments.append((dxl_id, outcome.error, data))
+    if segments:
+        wire.reply(0xFE, _packet(chain, segments, items, corrupt), delay, pauses)
+    for device, decision in refusals:
+        outcome = device.status(ErrorNumber.INSTRUCTION)
+        chain.send(wire, device, device.dxl_id, outcome, decision, READ_LEVEL)
+
+
+def _packet(
+    chain: Chain,
+    segments: list[tuple[int, int, bytes]],
+    items: list[tuple[int, int, int]],
+    corrupt: list[int],
+) -> bytes:
+    """The combined reply, cut after the last contributor if the list is not complete."""
+    placeholders = [(i, 0, bytes(n)) for i, _, n in items[len(segments) :]]
+    full = build_fast_reply(segments + placeholders)
+    starts = [FAST_REPLY_OVERHEAD]
+    for _, _, data in segments:
+        starts.append(starts[-1] + len(data) + 4)
+    packet = full[: starts[-1]]
+    for k in corrupt:
+        packet = chain.faults.corrupt(packet, starts[k], starts[k + 1])
+    return packet
