@@ -25,7 +25,11 @@ which lies in the (convex) region. The right-hand side ranges over the Minkowski
 summands, with support function ``h_V(n) = e^{-omega t_end} h_P(n) + sum_i W_i h_{R_i}(n)``. So
 the LP has the closed form used for speed (:func:`max_force`)::
 
-    F_max = min over normals n with n.d > 0 of (h_V(n) - n.xi0) / (c n.d)   (needs xi0 in V)
+    F_max = min over normals n with n.d > 0 of (h_V(n) - n.xi0) / (c n.d)
+
+(a ray cast from ``xi0`` along ``d``; it counts only if the ray meets ``V`` at some ``F >= 0``:
+the normals with ``n.d < 0`` give the lower end of the feasible interval of ``F``, which need
+not contain 0, since a push can be what makes a given timing work).
 
 ``c`` does not depend on the timing: only the ``W_i`` do. The timing search
 (:func:`oracle_max_force`) is a grid over the first ``len(grid)`` durations (the rest nominal;
@@ -105,12 +109,11 @@ def push_gain(model: OracleModel, duration_s: float) -> float:
     return -math.expm1(-w * duration_s) / (model.mass_kg * w * w)
 
 
-def max_force(model: OracleModel, durations_s: np.ndarray, direction: Vec2, gain: float
-              ) -> np.ndarray:
-    """Closed-form ``F_max`` [N] for a batch of single-support durations ``(..., K..N)``.
+def viability_slack(model: OracleModel, durations_s: np.ndarray) -> np.ndarray:
+    """``h_V(n) - n . xi0`` [m] per normal for a batch of durations ``(..., K..N)``.
 
-    The first duration is the single support of step K remaining after the onset [s].
-    Returns ``-inf`` where even ``F = 0`` is unrecoverable.
+    The first duration is the single support of step K remaining after the onset [s]. All
+    entries >= 0 iff the DCM ``xi0`` can be brought to rest with these durations and no push.
     """
     dur = np.broadcast_to(model.fixed_durations_s, durations_s.shape[:-1] + model.is_single.shape
                           ).copy()
@@ -119,11 +122,22 @@ def max_force(model: OracleModel, durations_s: np.ndarray, direction: Vec2, gain
     starts = ends - dur
     weights = np.exp(-model.omega * starts) - np.exp(-model.omega * ends)
     h = weights @ model.support[:-1] + np.exp(-model.omega * ends[..., -1:]) * model.support[-1]
-    slack = h - model.normals @ model.dcm_start  # (..., k) >= 0 iff xi0 in V
+    return h - model.normals @ model.dcm_start
+
+
+def max_force(model: OracleModel, durations_s: np.ndarray, direction: Vec2, gain: float
+              ) -> np.ndarray:
+    """Closed-form ``F_max`` [N] for a batch of single-support durations ``(..., K..N)``.
+
+    Returns ``-inf`` where no ``F >= 0`` is recoverable with these durations.
+    """
+    slack = viability_slack(model, durations_s)
     nd = model.normals @ np.asarray(direction)
-    ratio = np.where(nd > 1e-12, slack / np.where(nd > 1e-12, nd, 1.0), np.inf)
-    result = ratio.min(axis=-1) / gain
-    return np.where(slack.min(axis=-1) < -1e-12, -np.inf, np.maximum(result, 0.0))
+    safe = np.where(np.abs(nd) > 1e-12, nd, 1.0) * gain
+    upper = np.where(nd > 1e-12, slack / safe, np.inf).min(axis=-1)
+    lower = np.maximum(np.where(nd < -1e-12, slack / safe, -np.inf).max(axis=-1), 0.0)
+    parallel_ok = np.where(np.abs(nd) <= 1e-12, slack, 0.0).min(axis=-1) >= -1e-12
+    return np.where(parallel_ok & (upper >= lower - 1e-9), upper, -np.inf)
 
 
 def oracle_max_force(model: OracleModel, gait: GaitParams, duration_s: float,

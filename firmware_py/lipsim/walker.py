@@ -27,7 +27,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -107,38 +107,15 @@ def simulate_walk(config: WalkConfig, pushes: Sequence[Push] = ()) -> WalkResult
     rec_phase = np.empty(max_cycles, dtype=np.int64)
     starts: list[float | None] = [p.start_time_s for p in pushes]
     state = LipState(plan.start_point_in_world, plan.start_point_in_world)
-    index, phase_start = 0, 0.0
-    step_plan: StepPlan | None = None
-    durations: list[float] = []
-    touchdowns: list[float] = []
+    walk = _Progress()
     sources: dict[str, int] = {}
     fell, fall_time, err2, err_cycles, n = False, None, 0.0, 0, 0
     predicted: Vec2 | None = None
     detection = config.detection_threshold_m
-    phase_index_before = -1
     for n in range(max_cycles):
         now = n * dt
-        while True:  # phase bookkeeping; zero-length phases pass straight through
-            phase = phases[index]
-            if phase.kind is PhaseKind.REST:
-                break
-            end = (step_plan.touchdown_time_s if phase.kind is PhaseKind.SINGLE and step_plan
-                   else phase_start + phase.duration_s)
-            if now < end - 1e-9:
-                break
-            if phase.kind is PhaseKind.SINGLE:
-                durations.append(round(now - phase_start, 9))
-                touchdowns.append(now)
-            index, phase_start, step_plan = index + 1, now, None
-            nxt = phases[index]
-            if nxt.kind is PhaseKind.SINGLE:
-                step_plan = nominal_step_plan(nxt, now)
-                for i, push in enumerate(pushes):
-                    if push.step == nxt.step and starts[i] is None:
-                        starts[i] = now + float(push.phase) * gait.single_support_s
-        changed = phase_index_before != index
-        phase_index_before = index
-        phase = phases[index]
+        changed = _advance_phases(walk, reference, now, pushes, starts, gait.single_support_s)
+        index, phase_start, phase = walk.index, walk.phase_start_s, phases[walk.index]
         if phase.kind is PhaseKind.REST and now >= phase_start + config.settle_s - 1e-9:
             break
         dcm_true = state.dcm_in_world
@@ -154,12 +131,13 @@ def simulate_walk(config: WalkConfig, pushes: Sequence[Push] = ()) -> WalkResult
         ):
             problem = step_timing_problem(phase, now - phase_start, dcm_meas, config)
             new_plan = optimized_step_plan(problem, solve(problem), now, dt)
-            step_plan = new_plan if new_plan is not None else step_plan
+            walk.step_plan = new_plan if new_plan is not None else walk.step_plan
             key = new_plan.source if new_plan is not None else "fallback"
             sources[key] = sources.get(key, 0) + 1
             if jump:
                 sources["push-detected"] = sources.get("push-detected", 0) + 1
-        cop, nominal = cop_command(phase, now - phase_start, now, dcm_meas, step_plan, config)
+        cop, nominal = cop_command(phase, now - phase_start, now, dcm_meas, walk.step_plan,
+                                   config)
         predicted = propagate_dcm(dcm_meas, cop, dt, omega)
         rec["com"][n], rec["dcm"][n], rec["cop"][n], rec["nom"][n] = (
             state.com_in_world, dcm_true, cop, nominal)
@@ -181,12 +159,55 @@ def simulate_walk(config: WalkConfig, pushes: Sequence[Push] = ()) -> WalkResult
         config=config, plan=plan, reference=reference, time_s=np.arange(n) * dt,
         com_in_world=rec["com"][:n].copy(), dcm_in_world=rec["dcm"][:n].copy(),
         cop_in_world=rec["cop"][:n].copy(), cop_nominal_in_world=rec["nom"][:n].copy(),
-        phase_index=rec_phase[:n].copy(), step_durations_s=tuple(durations),
-        touchdown_times_s=tuple(touchdowns), fell=fell, fall_time_s=fall_time,
+        phase_index=rec_phase[:n].copy(), step_durations_s=tuple(walk.durations),
+        touchdown_times_s=tuple(walk.touchdowns), fell=fell, fall_time_s=fall_time,
         pushes=tuple(AppliedPush(p, s) for p, s in zip(pushes, starts, strict=True)),
         rms_cop_error_m=math.sqrt(err2 / err_cycles) if err_cycles else 0.0,
         plan_sources=tuple(sorted(sources.items())),
     )
+
+
+@dataclass
+class _Progress:
+    """Where the walk is: phase, its start [s], the step plan, the steps completed."""
+
+    index: int = 0
+    phase_start_s: float = 0.0
+    step_plan: StepPlan | None = None
+    durations: list[float] = field(default_factory=list)
+    touchdowns: list[float] = field(default_factory=list)
+    last_index: int = -1
+
+
+def _advance_phases(walk: _Progress, reference: DcmReference, now: float,
+                    pushes: Sequence[Push], starts: list[float | None],
+                    nominal_single_s: float) -> bool:
+    """Move on past every phase that has ended at ``now`` [s]; True if the phase changed.
+
+    Single support ends at the planned touchdown (the support switches), the others after
+    their duration; entering single support starts a nominal plan and resolves the onsets of
+    the pushes given by step and phase.
+    """
+    while True:
+        phase = reference.phases[walk.index]
+        if phase.kind is PhaseKind.REST:
+            break
+        single = phase.kind is PhaseKind.SINGLE and walk.step_plan is not None
+        end = walk.step_plan.touchdown_time_s if single else walk.phase_start_s + phase.duration_s
+        if now < end - 1e-9:
+            break
+        if phase.kind is PhaseKind.SINGLE:
+            walk.durations.append(round(now - walk.phase_start_s, 9))
+            walk.touchdowns.append(now)
+        walk.index, walk.phase_start_s, walk.step_plan = walk.index + 1, now, None
+        nxt = reference.phases[walk.index]
+        if nxt.kind is PhaseKind.SINGLE:
+            walk.step_plan = nominal_step_plan(nxt, now)
+            for i, push in enumerate(pushes):
+                if push.step == nxt.step and starts[i] is None:
+                    starts[i] = now + float(push.phase) * nominal_single_s
+    changed, walk.last_index = walk.last_index != walk.index, walk.index
+    return changed
 
 
 def _advance(state: LipState, cop: Vec2, now: float, dt: float, pushes: Sequence[Push],

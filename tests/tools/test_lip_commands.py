@@ -46,6 +46,13 @@ def test_walk_is_deterministic_with_the_seed(capsys: pytest.CaptureFixture[str])
     assert first == second
 
 
+def test_double_support_flag(capsys: pytest.CaptureFixture[str]) -> None:
+    with_ds = run_json(capsys, ["lip", "walk", "--json", "--steps", "3"])
+    without = run_json(capsys, ["lip", "walk", "--json", "--steps", "3", "--double-support", "0"])
+    assert with_ds["touchdown_times_s"] == pytest.approx([1.2, 1.95, 2.7])
+    assert without["touchdown_times_s"] == pytest.approx([1.2, 1.8, 2.4])
+
+
 @pytest.mark.parametrize(
     ("argv", "message"),
     [
@@ -54,6 +61,7 @@ def test_walk_is_deterministic_with_the_seed(capsys: pytest.CaptureFixture[str])
         (["lip", "walk", "--steps", "0"], "--steps"),
         (["lip", "table1", "--phase", "1.5"], "--phase"),
         (["lip", "sweep", "--directions", "0"], "--directions"),
+        (["lip", "walk", "--double-support", "-1"], "--double-support"),
     ],
 )
 def test_bad_flags_are_named(capsys: pytest.CaptureFixture[str], argv: list[str],

@@ -15,6 +15,8 @@ ORACLE_GOAL = 0.8  # optimized / oracle on average
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
+    from tools.commands.lip_walk import add_double_support
+
     parser.add_argument("--directions", type=int, default=8,
                         help="push directions, every 360/N deg from +x (default 8)")
     parser.add_argument("--phases", type=int, default=10,
@@ -31,6 +33,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="std of white noise on the measured DCM per axis [m] (default 0)")
     parser.add_argument("--processes", type=int, default=min(2, os.cpu_count() or 1),
                         help="worker processes (default: 2, or fewer cores)")
+    add_double_support(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
     parser.add_argument("--plot", metavar="PNG", default=None, help="write the heat maps")
 

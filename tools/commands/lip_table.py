@@ -6,12 +6,18 @@ import argparse
 import json
 import math
 import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # for annotations only: the top level imports the standard library alone
+    from firmware_py.lipsim.table import Table1
 
 NAME = ("lip", "table1")
 HELP = "Table-I-style RMS CoP error, fixed vs optimized timing, by push level (LIP)"
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
+    from tools.commands.lip_walk import add_double_support
+
     parser.add_argument("--step", type=int, default=3, help="pushed step (default 3)")
     parser.add_argument("--phase", type=float, default=0.7,
                         help="push onset, phase of that step's single support (default 0.7)")
@@ -25,6 +31,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="std of white noise on the measured DCM per axis [m] (default 0)")
     parser.add_argument("--no-push-detection", action="store_true",
                         help="optimized walker re-solves only every 100 ms")
+    add_double_support(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
 
 
@@ -51,7 +58,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def column_keys(table) -> list[str]:  # Table1 -> JSON column names
+def column_keys(table: Table1) -> list[str]:
     """``no_push``, ``push_50n``, ..., ``at_fixed_fall``."""
     keys = ["no_push"] + [f"push_{f:g}n" for f in table.config.levels_n]
     if len(table.forces_n) > len(keys):
@@ -59,7 +66,7 @@ def column_keys(table) -> list[str]:  # Table1 -> JSON column names
     return keys
 
 
-def render(table) -> str:  # Table1 -> str
+def render(table: Table1) -> str:
     """The human table."""
     c = table.config
     heads = ["no push"] + [f"{f:g} N" for f in c.levels_n]
@@ -88,7 +95,7 @@ def render(table) -> str:  # Table1 -> str
     return "\n".join(lines)
 
 
-def to_json(table) -> dict[str, object]:  # Table1 -> dict
+def to_json(table: Table1) -> dict[str, object]:
     """Flat JSON: ``<row>_<column>_rms_cop_error_m`` (null if fell) and ``..._fell``."""
     c = table.config
     out: dict[str, object] = {

@@ -6,6 +6,11 @@ import argparse
 import json
 import math
 import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # for annotations only: the top level imports the standard library alone
+    from firmware_py.lipsim.config import Push, WalkConfig
+    from tools.push_spec import PushSpec
 
 NAME = ("lip", "walk")
 HELP = "walk the linear inverted pendulum on the fixed footholds, optionally pushed"
@@ -31,12 +36,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="std of white noise on the measured DCM per axis [m] (default 0)")
     parser.add_argument("--no-push-detection", action="store_true",
                         help="optimized walker re-solves only every 100 ms")
+    add_double_support(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
     parser.add_argument("--plot", metavar="PNG", default=None,
                         help="write a top view like the paper's Fig. 6")
 
 
-def walk_config(args: argparse.Namespace):  # -> WalkConfig (imported lazily)
+def add_double_support(parser: argparse.ArgumentParser) -> None:
+    """The ``--double-support`` flag (shared with ``lip table1`` and ``lip sweep``)."""
+    parser.add_argument("--double-support", type=float, default=0.15, metavar="S",
+                        help="double-support duration [s] (default 0.15, robot.md; 0 = "
+                        "instantaneous support switch)")
+
+
+def walk_config(args: argparse.Namespace) -> WalkConfig:
     """The :class:`WalkConfig` the flags describe (shared with ``lip table1``/``lip sweep``)."""
     from firmware_py.lip.params import GaitParams
     from firmware_py.lipsim.config import SolverName, Timing, WalkConfig
@@ -46,8 +59,11 @@ def walk_config(args: argparse.Namespace):  # -> WalkConfig (imported lazily)
         raise CliError(f"--steps: must be >= 1, got {args.steps}")
     if not (math.isfinite(args.dcm_noise) and args.dcm_noise >= 0.0):
         raise CliError(f"--dcm-noise: must be >= 0, got {args.dcm_noise}")
+    if not 0.0 <= args.double_support <= 1.0:
+        raise CliError(f"--double-support: must be in [0, 1] s, got {args.double_support}")
     return WalkConfig(
-        gait=GaitParams(step_count=getattr(args, "steps", 11)),
+        gait=GaitParams(step_count=getattr(args, "steps", 11),
+                        double_support_s=args.double_support),
         timing=Timing(getattr(args, "timing", "optimized")),
         solver=SolverName(getattr(args, "solver", "analytic")),
         dcm_noise_m=args.dcm_noise,
@@ -56,7 +72,7 @@ def walk_config(args: argparse.Namespace):  # -> WalkConfig (imported lazily)
     )
 
 
-def lip_push(spec):  # PushSpec -> firmware_py.lipsim.config.Push
+def lip_push(spec: PushSpec) -> Push:
     """The simulator's push for a parsed ``--push``."""
     from firmware_py.lipsim.config import Push
     from tools.push_spec import StepPhaseOnset
@@ -122,7 +138,7 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def format_push_text(push) -> str:  # firmware_py.lipsim.config.Push -> str
+def format_push_text(push: Push) -> str:
     """``F N at D deg for T s (onset)`` of a simulator push."""
     onset = (f"s{push.step}:{push.phase:g}" if push.step is not None
              else f"t={push.start_time_s:g} s")

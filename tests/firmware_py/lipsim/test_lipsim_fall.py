@@ -11,7 +11,7 @@ from firmware_py.lip.footsteps import make_footstep_plan
 from firmware_py.lip.params import GaitParams, LipParams
 from firmware_py.lip.reference import make_dcm_reference, sample_phase
 from firmware_py.lipsim.fall import capture_margin_m, has_fallen, has_left_hull, make_fall_model
-from firmware_py.lipsim.oracle import max_force, oracle_model
+from firmware_py.lipsim.oracle import oracle_model, viability_slack
 
 GAIT, LIP = GaitParams(), LipParams()
 REF = make_dcm_reference(make_footstep_plan(GAIT), GAIT, LIP.omega)
@@ -38,7 +38,7 @@ def test_sound_against_the_oracle_feasibility() -> None:
         model = dataclasses.replace(base, dcm_start=xi)
         durations = rng.uniform(0.05, 0.7, (1, model.nominal_single_s))
         durations[0, 1:] = rng.uniform(0.35, 1.0, model.nominal_single_s - 1)
-        if np.isfinite(max_force(model, durations, (1.0, 0.0), 1.0)[0]):
+        if viability_slack(model, durations).min() >= 0.0:
             captured += 1
             assert capture_margin_m(MODEL, SS3, onset, tuple(xi)) >= -1e-9
     assert captured > 50

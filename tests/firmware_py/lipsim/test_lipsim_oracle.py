@@ -24,18 +24,24 @@ GAIT, LIP = GaitParams(), LipParams()
 REF = make_dcm_reference(make_footstep_plan(GAIT), GAIT, LIP.omega)
 
 
-def test_closed_form_equals_the_linear_program() -> None:
+@pytest.mark.parametrize("double_support_s", [0.15, 0.0])
+def test_closed_form_equals_the_linear_program(double_support_s: float) -> None:
+    gait = GaitParams(double_support_s=double_support_s)
+    reference = make_dcm_reference(make_footstep_plan(gait), gait, LIP.omega)
     rng = np.random.default_rng(0)
+    outcomes = set()
     for onset in (0.03, 0.3, 0.57):
-        model = oracle_model(REF, LIP, 3, onset)
+        model = oracle_model(reference, LIP, 3, onset)
         gain = push_gain(model, 0.1)
-        for _ in range(4):
-            durations = rng.uniform(0.0, 0.7, model.nominal_single_s)
+        for _ in range(12):
+            durations = rng.uniform(0.0, 1.0, model.nominal_single_s)
             angle = rng.uniform(0.0, 2.0 * math.pi)
             direction = (math.cos(angle), math.sin(angle))
             closed = float(max_force(model, durations[None, :], direction, gain)[0])
             assert closed == pytest.approx(max_force_lp(model, durations, direction, gain),
                                            rel=1e-6, abs=1e-6)
+            outcomes.add(math.isfinite(closed))
+    assert outcomes == {True, False}  # both recoverable and unrecoverable timings were tried
 
 
 def test_push_gain_is_the_impulse_shift_for_a_short_push() -> None:
