@@ -1,8 +1,8 @@
 """Heat maps of the push sweep: direction x onset phase, per method and as ratios.
 
 Panels: the largest survivable impulse [N s] for fixed timing, optimized timing and the
-oracle (one colour scale), then optimized / fixed and optimized / oracle. Values are written
-in the cells. matplotlib's Agg canvas, no global state.
+oracle (one colour scale), then the summary ratios, optimized / fixed and optimized / oracle.
+Values are written in the cells. matplotlib's Agg canvas, no global state.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from firmware_py.lipsim.sweep import SweepResult, ratio_grid
+from firmware_py.lipsim.sweep import SweepResult, ratio_grid, summarize
 
 
 def plot_lip_sweep(result: SweepResult, path: str | Path) -> None:
@@ -50,6 +50,21 @@ def plot_lip_sweep(result: SweepResult, path: str | Path) -> None:
         ax.set_xlabel(f"onset phase of step {result.config.step}'s single support")
         ax.set_ylabel("push direction [deg] (0 = +x forward, 90 = +y left)")
         ax.set_title(title, fontsize=9)
+    summary = summarize(result)
+    notes = fig.add_subplot(2, 3, 4)
+    notes.axis("off")
+    notes.text(0.0, 0.95, "\n".join([
+        f"pushed step: {result.config.step}, held {result.config.duration_s:g} s",
+        f"bisection tolerance: {result.config.tolerance_n:g} N",
+        "",
+        "optimized / fixed, sagittal cells:",
+        f"  mean {summary.optimized_over_fixed_sagittal_mean:.2f}, "
+        f"min {summary.optimized_over_fixed_sagittal_min:.2f}",
+        f"optimized / fixed, all cells: {summary.optimized_over_fixed_mean:.2f}",
+        f"optimized / oracle, all cells: {summary.optimized_over_oracle_mean:.2f}",
+        f"optimized / oracle, sagittal: {summary.optimized_over_oracle_sagittal_mean:.2f}",
+        f"fixed / oracle, all cells: {summary.fixed_over_oracle_mean:.2f}",
+    ]), va="top", family="monospace", fontsize=9, transform=notes.transAxes)
     fig.suptitle(f"largest survivable push, {result.config.duration_s:g} s, "
                  f"{result.config.walk.solver} solver", fontsize=10)
     fig.tight_layout()

@@ -97,3 +97,16 @@ def test_bad_pushes_are_named() -> None:
         simulate_walk(FIXED, [Push(10.0, 0.0)])
     with pytest.raises(ProblemError, match="duration"):
         simulate_walk(FIXED, [Push(10.0, 0.0, 0.0, start_time_s=1.0)])
+
+
+def test_noise_alone_does_not_trigger_push_detection() -> None:
+    noisy = WalkConfig(timing=Timing.OPTIMIZED, dcm_noise_m=0.002, seed=3)
+    assert noisy.detection_threshold_m > 0.01
+    assert "push-detected" not in dict(simulate_walk(noisy).plan_sources)
+
+
+def test_default_dcm_tolerance_is_what_the_next_step_can_absorb() -> None:
+    config = WalkConfig()
+    shrink = 1.0 - math.exp(-config.lip.omega * 0.6)
+    assert config.tolerance_m == pytest.approx((0.09 * shrink, 0.045 * shrink))
+    assert WalkConfig(dcm_tolerance_m=(0.01, 0.02)).tolerance_m == (0.01, 0.02)
