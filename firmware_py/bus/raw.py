@@ -95,10 +95,21 @@ class RawClient:
         self._reader.start()
         self.transport.write(packet)
 
-    def _status(self, dxl_id: int, request_bytes: int, action: str, item: Item | None) -> Packet:
-        """The status of ``dxl_id`` for a request just sent; device errors raised in words."""
+    def _status(
+        self,
+        dxl_id: int,
+        request_bytes: int,
+        action: str,
+        item: Item | None,
+        reply_bytes: int = MIN_STATUS_SIZE,
+    ) -> Packet:
+        """The status of ``dxl_id`` for a request just sent; device errors raised in words.
+
+        The first wait covers the whole expected reply (``reply_bytes``): a byte stream may
+        deliver it in one piece at its end (USB adapters, the in-process wire).
+        """
         t, baud = self.timing, self.baud_bps
-        first = t.reply_timeout_s(request_bytes, MIN_STATUS_SIZE, baud)
+        first = t.reply_timeout_s(request_bytes, reply_bytes, baud)
         packet = self._reader.status(dxl_id, first, t.byte_time_s(baud), t.margin_s)
         exc = status_exception(dxl_id, packet.error or 0, packet.raw)
         if packet.error and packet.error & 0x80:
@@ -128,6 +139,8 @@ class RawClient:
                 return "the item is read-only"
         if isinstance(exc, dxl.AccessError) and action.startswith("reading"):
             return "undefined or write-only address?"
+        if isinstance(exc, dxl.ResultFail) and exc.alert:
+            return "the motor is in a hardware-error shutdown: reboot it first"
         if isinstance(exc, dxl.DataLimitError) and item is not None and item.limit_max:
             return f"value outside {item.limit_min or item.min}..{item.limit_max}"
         return ""
@@ -137,7 +150,8 @@ class RawClient:
         """Model number and firmware version of ``dxl_id`` (0..252)."""
         packet = dxl.build_ping(_unicast(dxl_id))
         self._send(packet)
-        return self._ping_reply(self._status(dxl_id, len(packet), "pinging", None))
+        status = self._status(dxl_id, len(packet), "pinging", None, PING_REPLY_SIZE)
+        return self._ping_reply(status)
 
     def _ping_reply(self, status: Packet) -> PingReply:
         p = status.params
@@ -173,7 +187,7 @@ class RawClient:
         action = f"reading {what} @{address}"
         packet = dxl.build_read(_unicast(dxl_id), address, length)
         self._send(packet)
-        status = self._status(dxl_id, len(packet), action, item)
+        status = self._status(dxl_id, len(packet), action, item, MIN_STATUS_SIZE + length)
         if len(status.params) != length:
             why = f"{action}: {len(status.params)} data bytes, expected {length}"
             raise CorruptReplyError(dxl_id, why, status.raw)
@@ -200,7 +214,9 @@ class RawClient:
         self._send(packet)
         out: dict[int, bytes] = {}
         for dxl_id in order:
-            status = self._status(dxl_id, len(packet) if not out else 0, "sync reading", None)
+            request = 0 if out else len(packet)
+            reply = MIN_STATUS_SIZE + length
+            status = self._status(dxl_id, request, "sync reading", None, reply)
             if len(status.params) != length:
                 why = f"sync read: {len(status.params)} data bytes, expected {length}"
                 raise CorruptReplyError(dxl_id, why, status.raw)

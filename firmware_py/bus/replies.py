@@ -90,7 +90,8 @@ class ReplyReader:
                     if item.reason is DiscardReason.CRC_MISMATCH and item.raw[4:5] == bytes(
                         (dxl_id,)
                     ):
-                        raise CorruptReplyError(dxl_id, item.detail, self.received[start:])
+                        why = item.detail.removeprefix(f"ID {dxl_id}: ")
+                        raise CorruptReplyError(dxl_id, why, self.received[start:])
                     discards.append(item)
                 elif isinstance(item, Packet) and item.is_status and item.dxl_id == dxl_id:
                     return item

@@ -10,13 +10,17 @@ address/data blocks unless ``--all``.
 from __future__ import annotations
 
 import argparse
+import re
 
 from firmware_py.bus import DxlClient, ValueRangeError
 from firmware_py.bus.items import read_plan, si_unit
 from protocol.tables import Item, Model
-from tools.dxl.session import check_model, one_baud, open_session, report_alerts
+from tools.dxl.session import check_model, motor_id, one_baud, open_session, report_alerts
 from tools.dxl.units import format_si, format_value, raw_of, to_si
 from tools.errors import CliError
+
+#: What a negative value looks like on the command line: ``-3``, ``-0.25rad``, ``-.5deg``.
+NEGATIVE_VALUE = re.compile(r"^-\.?\d")
 
 
 def _line(model: Model, item: Item, raw: int, raw_only: bool) -> str:
@@ -88,7 +92,7 @@ def run_dump(args: argparse.Namespace) -> int:
         print(
             f"ID {args.id}: {model.name} (model {model.number}), firmware {reply.firmware_version}"
         )
-        print(f"{'addr':>4} {'size':>4}  {'item':<26} {'value':>22}  access")
+        print(f"{'addr':>4} {'size':>4}  {'item':<26} {'value':<30} access")
         for address, length, group in read_plan(model, dump_items(model, args.all)):
             data = client.read(args.id, address, length, group[0] if len(group) == 1 else None)
             for it in group:
@@ -96,7 +100,7 @@ def run_dump(args: argparse.Namespace) -> int:
                 unit, scale = si_unit(model, it)
                 shown = format_value(raw, unit, scale)
                 where = f"{it.address:4d} {it.size:4d}"
-                print(f"{where}  {it.name:<26} {shown:>22}  {it.access:<2} {it.area}")
+                print(f"{where}  {it.name:<26} {shown:<30} {it.access:<2} {it.area}")
         report_alerts(session)
     return 0
 
@@ -106,18 +110,21 @@ def register(commands: argparse._SubParsersAction, common: argparse.ArgumentPars
     read = commands.add_parser(
         "read", parents=[common], help="read items by name (SI units)", description=__doc__
     )
-    read.add_argument("--id", type=int, required=True, help="motor ID 0..252")
+    read.add_argument("--id", type=motor_id, required=True, help="motor ID 0..252")
     read.add_argument("items", nargs="+", metavar="ITEM", help="item names, e.g. present_position")
     read.add_argument("--raw", action="store_true", help="print raw register values only")
     read.set_defaults(_run=run_read)
     write = commands.add_parser(
         "write", parents=[common], help="write one item (units: rad, deg, A, ..., raw)"
     )
-    write.add_argument("--id", type=int, required=True, help="motor ID 0..252")
+    write.add_argument("--id", type=motor_id, required=True, help="motor ID 0..252")
     write.add_argument("item", metavar="ITEM", help="item name, e.g. goal_position")
     write.add_argument("value", metavar="VALUE", help="e.g. 0.5rad, 30deg, 1.2A, 500raw, 500")
+    # argparse takes "-0.25rad" for an option (only bare negative numbers are exempt); a value
+    # with a unit is a value too.
+    write._negative_number_matcher = NEGATIVE_VALUE
     write.set_defaults(_run=run_write)
     dump = commands.add_parser("dump", parents=[common], help="print the whole control table")
-    dump.add_argument("--id", type=int, required=True, help="motor ID 0..252")
+    dump.add_argument("--id", type=motor_id, required=True, help="motor ID 0..252")
     dump.add_argument("--all", action="store_true", help="include the indirect blocks")
     dump.set_defaults(_run=run_dump)

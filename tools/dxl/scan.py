@@ -13,6 +13,7 @@ from firmware_py.bus import PingReply
 from tools.dxl.session import (
     SCAN_MARGIN_S,
     check_model,
+    motor_id,
     one_baud,
     open_session,
     parse_bauds,
@@ -77,5 +78,5 @@ def register(commands: argparse._SubParsersAction, common: argparse.ArgumentPars
     )
     scan.set_defaults(_run=run_scan)
     ping = commands.add_parser("ping", parents=[common], help="ping one motor: model and firmware")
-    ping.add_argument("--id", type=int, required=True, help="motor ID 0..252")
+    ping.add_argument("--id", type=motor_id, required=True, help="motor ID 0..252")
     ping.set_defaults(_run=run_ping)

@@ -66,6 +66,17 @@ def parse_ids(text: str, *, low: int = 0, high: int = 252) -> list[int]:
     return out
 
 
+def motor_id(text: str) -> int:
+    """An argparse type: a motor ID 0..252."""
+    try:
+        value = int(text, 0)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a motor ID (0..252)") from None
+    if not 0 <= value <= 252:
+        raise argparse.ArgumentTypeError(f"ID {value} is outside 0..252")
+    return value
+
+
 def one_baud(args: argparse.Namespace) -> int:
     """The single ``--baud`` of a command that talks at one rate."""
     bauds = parse_bauds(args.baud)

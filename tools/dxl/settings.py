@@ -13,12 +13,20 @@ import sys
 
 from firmware_py.bus import NoReplyError
 from protocol.dxl import FactoryResetOption
-from tools.dxl.session import check_model, one_baud, open_session, parse_bauds, report_alerts, warn
+from tools.dxl.session import (
+    check_model,
+    motor_id,
+    one_baud,
+    open_session,
+    parse_bauds,
+    report_alerts,
+    warn,
+)
 from tools.errors import CliError
 
 #: What each factory-reset option keeps, in words.
 RESET_WORDS = {
-    FactoryResetOption.ALL: "every setting, ID and baud rate included (it will answer as ID 1)",
+    FactoryResetOption.ALL: "every setting, ID and baud rate included (then ID 1, factory baud)",
     FactoryResetOption.ALL_EXCEPT_ID: "every setting except the ID",
     FactoryResetOption.ALL_EXCEPT_ID_AND_BAUD: "every setting except the ID and baud rate",
 }
@@ -70,7 +78,10 @@ def run_set_baud(args: argparse.Namespace) -> int:
         try:
             client.ping(args.id)
         except NoReplyError:
-            warn(f"warning: ID {args.id} does not answer at {new_bps} bps (can the adapter do it?)")
+            warn(
+                f"warning: ID {args.id} does not answer at {new_bps} bps: can the adapter do "
+                "that rate? (an emulator on a pty keeps its own rate: restart it with --baud)"
+            )
             return 1
         print(f"ID {args.id} answers at {new_bps} bps: use --baud {new_bps} from now on")
     return 0
@@ -106,31 +117,31 @@ def run_factory_reset(args: argparse.Namespace) -> int:
             warn("factory reset aborted")
             return 1
         session.client.factory_reset(args.id, option)
-        print(f"ID {args.id}: factory reset ({RESET_WORDS[option]})")
+        print(f"ID {args.id}: factory reset: {RESET_WORDS[option]}")
     return 0
 
 
 def register(commands: argparse._SubParsersAction, common: argparse.ArgumentParser) -> None:
     """Add ``torque``, ``set-id``, ``set-baud``, ``reboot`` and ``factory-reset``."""
     torque = commands.add_parser("torque", parents=[common], help="switch torque on or off")
-    torque.add_argument("--id", type=int, required=True, help="motor ID 0..252")
+    torque.add_argument("--id", type=motor_id, required=True, help="motor ID 0..252")
     torque.add_argument("state", choices=("on", "off"))
     torque.set_defaults(_run=run_torque)
     set_id = commands.add_parser("set-id", parents=[common], help="give a motor a new ID")
-    set_id.add_argument("--id", type=int, required=True, help="motor ID 0..252")
-    set_id.add_argument("new", type=int, metavar="NEW", help="the new ID 0..252")
+    set_id.add_argument("--id", type=motor_id, required=True, help="motor ID 0..252")
+    set_id.add_argument("new", type=motor_id, metavar="NEW", help="the new ID 0..252")
     set_id.set_defaults(_run=run_set_id)
     set_baud = commands.add_parser("set-baud", parents=[common], help="change a motor's baud rate")
-    set_baud.add_argument("--id", type=int, required=True, help="motor ID 0..252")
+    set_baud.add_argument("--id", type=motor_id, required=True, help="motor ID 0..252")
     set_baud.add_argument("bps", metavar="BPS", help="the new rate, e.g. 57600, 1000000 or 3M")
     set_baud.set_defaults(_run=run_set_baud)
     reboot = commands.add_parser("reboot", parents=[common], help="reboot a motor")
-    reboot.add_argument("--id", type=int, required=True, help="motor ID 0..252")
+    reboot.add_argument("--id", type=motor_id, required=True, help="motor ID 0..252")
     reboot.set_defaults(_run=run_reboot)
     reset = commands.add_parser(
         "factory-reset", parents=[common], help="reset a motor to its factory settings"
     )
-    reset.add_argument("--id", type=int, required=True, help="motor ID 0..252")
+    reset.add_argument("--id", type=motor_id, required=True, help="motor ID 0..252")
     keep = reset.add_mutually_exclusive_group()
     keep.add_argument("--keep-id", action="store_true", help="keep the ID")
     keep.add_argument("--keep-id-baud", action="store_true", help="keep the ID and baud rate")

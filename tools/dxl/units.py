@@ -40,7 +40,7 @@ def parse_value(text: str) -> tuple[float, str | None]:
 
     Hex raw values (``0x1F``) are accepted too.
     """
-    match = _VALUE.match(text)
+    match = None if text.strip().lower().startswith(("0x", "-0x")) else _VALUE.match(text)
     if match is None:
         try:
             return float(int(text.strip(), 0)), None

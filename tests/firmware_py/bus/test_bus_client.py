@@ -108,7 +108,7 @@ def test_timeouts_follow_the_wire_time_model() -> None:
     transport = ScriptedTransport(PING_3)
     DxlClient(transport, baud_bps=57_600, timing=timing).ping(3)
     first, rest = transport.timeouts[:2]
-    assert first == pytest.approx((10 + 11) * 10 / 57_600 + 0.001)  # request + 11 bytes
+    assert first == pytest.approx((10 + 14) * 10 / 57_600 + 0.001)  # request + whole reply
     assert rest == pytest.approx(3 * 10 / 57_600 + 0.001)  # the 3 bytes LEN still announced
 
 
