@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import errno
+import gc
 import os
 import socket
+import sys
 import threading
 import tty
 from collections.abc import Iterator
@@ -184,3 +186,31 @@ def test_io_on_a_closed_peer_is_a_port_io_error() -> None:
         listener.close()
         with pytest.raises(PortIOError, match="read failed"):
             port.read_into(bytearray(4), 4, 1.0)
+
+
+def test_request_reply_cycles_do_not_grow_memory(pty: tuple[int, str]) -> None:
+    """The runtime reuses this transport every 5 ms: nothing may survive a cycle."""
+    master, path = pty
+    request, reply = bytes(10), bytes(range(14))
+    buffer = bytearray(64)
+    view = memoryview(buffer)
+
+    def cycles(n: int) -> int:
+        start = sys.getallocatedblocks()
+        for _ in range(n):
+            port.write(request)
+            os.read(master, 64)
+            os.write(master, reply)
+            port.read_into(buffer, 11, 1.0)
+            port.read_into(view[11:], 3, 1.0)
+        return sys.getallocatedblocks() - start
+
+    with SerialTransport(path) as port:
+        cycles(100)  # warm up
+        gc.collect()
+        gc.freeze()
+        try:
+            small, large = cycles(200), cycles(2000)
+        finally:
+            gc.unfreeze()
+    assert large <= small + 16, (small, large)

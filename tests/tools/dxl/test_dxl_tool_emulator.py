@@ -6,6 +6,7 @@ corrupting ID 5, an overloaded ID 6) so that chain 1 stays clean for ``scan``.
 
 from __future__ import annotations
 
+import io
 import os
 import select
 import subprocess
@@ -14,7 +15,7 @@ from collections.abc import Iterator
 
 import pytest
 
-from tools.dxl import cli
+from tools.dxl import cli, monitor
 
 MOTORS = "H54-200-S500-R:1,2,3+PH54-200-S500-R:7;H54-200-S500-R:5,6"
 FAULTS = ["--fault", "corrupt:5", "--fault", "hwerror:6,bits=0x20"]
@@ -220,3 +221,36 @@ def test_the_console_script_runs(ptys: list[str]) -> None:
     )
     assert result.returncode == 0, result.stderr
     assert result.stdout.startswith("ID   7  PH54-200-S500-R")
+
+
+class Terminal(io.StringIO):
+    """A stdin that says it is a terminal, with the user's typed answer."""
+
+    def isatty(self) -> bool:
+        return True
+
+
+def test_factory_reset_asks_on_the_terminal(
+    ptys: list[str], capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    dxl(capsys, ptys[0], "write", "--id", "2", "led_green", "9")
+    monkeypatch.setattr(sys, "stdin", Terminal("no\n"))
+    status, out, err = dxl(capsys, ptys[0], "factory-reset", "--id", "2", "--keep-id-baud")
+    assert (status, out) == (1, "")
+    assert "Factory-reset ID 2 (H54-200-S500-R)" in err and "aborted" in err
+    monkeypatch.setattr(sys, "stdin", Terminal("yes\n"))
+    status, out, _ = dxl(capsys, ptys[0], "factory-reset", "--id", "2", "--keep-id-baud")
+    assert status == 0 and out.startswith("ID 2: factory reset")
+
+
+def test_monitor_stops_cleanly_on_ctrl_c(
+    ptys: list[str], capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def interrupt(seconds: float) -> None:
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(monitor.time, "sleep", interrupt)
+    status, out, err = dxl(capsys, ptys[0], "monitor", "--id", "1")
+    assert status == 0
+    assert len(out.splitlines()) == 1
+    assert "stopped after 1 samples" in err
