@@ -16,8 +16,8 @@ this emulator makes by default and why:
   (0x03, default) or ignored.
 * Position/velocity loop gain scaling (:class:`LoopScaling`): the manuals do not say how the
   gain registers map to physical gains. Assumed, per family, so that the default gains give a
-  stable, stiff loop (velocity-loop bandwidth about 90 rad/s on an H54 joint with the default
-  joint model, position loop about 32 1/s).
+  stable, stiff loop (velocity-loop bandwidth about 150 rad/s on an H54-200 joint with the
+  default joint model, position loop about 32 1/s).
 * Torque from current: ``tau = Kt * efficiency * i``; Kt is the table's estimate (spec
   continuous torque / continuous current, which already contains the gear losses, hence
   ``gear_efficiency = 1.0`` by default; about +-50 %, dynamixel.md 3.5).

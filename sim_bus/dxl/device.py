@@ -34,7 +34,7 @@ from protocol.dxl.constants import CLEAR_MULTI_TURN_PARAMS
 from protocol.tables import Model
 from sim_bus.dxl.config import DeviceConfig
 from sim_bus.dxl.errors import DxlSimError
-from sim_bus.dxl.joint_model import JointModel, JointModelConfig
+from sim_bus.dxl.joint_model import JointModel, JointModelConfig, default_joint_config
 from sim_bus.dxl.memory import OK, ControlMemory
 from sim_bus.dxl.motor import MotorModel
 from sim_bus.joint import Joint
@@ -90,9 +90,8 @@ class Device:
         self._configure(dxl_id, baud_bps, return_delay_raw)
         owns = joint is None
         if joint is None:
-            joint = JointModel(
-                joint_config or JointModelConfig(gear_ratio=gear_ratio_of(self.model))
-            )
+            ratio = gear_ratio_of(self.model)
+            joint = JointModel(joint_config or default_joint_config(self.model.name, ratio))
         self.joint = joint
         self.motor = MotorModel(
             self.memory, self.config, joint, rng or np.random.default_rng(dxl_id), owns_joint=owns

@@ -9,8 +9,10 @@ takes over. Dynamics, semi-implicit Euler with an implicit Coulomb term::
     w_{k+1} = w_k + dt * (tau - b * w_{k+1}) / J, then the Coulomb impulse F_c * dt / J is
     removed, stopping at 0 instead of crossing it (no chatter); q_{k+1} = q_k + dt * w_{k+1}.
 
-Defaults are estimates for a 54-size PRO joint (rotor 5e-6 kg m^2 at the motor, i.e.
-1.26 kg m^2 through a 501.9:1 gear, dominating a 0.05 kg m^2 link), not measurements.
+ROBOTIS publishes neither rotor inertia nor friction: :func:`default_joint_config` picks them
+by motor class (the same ASSUMED values as the robot description
+``protocol/robot/data/strider.toml`` for H54-200, H54-100, H42-20 and M42-10, interpolated by
+motor power for the others), with a 0.05 kg m^2 load. Estimates, not measurements.
 """
 
 from __future__ import annotations
@@ -36,6 +38,29 @@ class JointModelConfig:
     def inertia_kgm2(self) -> float:
         """Output-side inertia: reflected rotor plus load [kg m^2]."""
         return self.rotor_inertia_kgm2 * self.gear_ratio**2 + self.load_inertia_kgm2
+
+
+#: (rotor inertia [kg m^2], viscous [N m s/rad], Coulomb [N m]) by the size/power code in the
+#: model name (``H54-200-S500-R`` -> ``54-200``; P series ``PH54-200`` and ``54-200`` alike).
+MOTOR_CLASSES: dict[str, tuple[float, float, float]] = {
+    "54-200": (3.0e-6, 0.5, 0.9),
+    "54-100": (1.6e-6, 0.3, 0.5),
+    "54-60": (1.0e-6, 0.2, 0.3),
+    "54-50": (9.0e-7, 0.2, 0.3),
+    "54-40": (7.0e-7, 0.15, 0.2),
+    "54-30": (6.0e-7, 0.15, 0.2),
+    "42-20": (5.0e-7, 0.05, 0.1),
+    "42-10": (3.0e-7, 0.02, 0.04),
+}
+
+
+def default_joint_config(model_name: str, gear_ratio: float) -> JointModelConfig:
+    """The stand-alone joint of a motor model (see the module docstring)."""
+    size = model_name.upper().lstrip("PHML").split("-S")[0]  # "54-200", "54-060", "42-20"
+    power = size.split("-")
+    key = f"{power[0]}-{int(power[1])}" if len(power) == 2 and power[1].isdigit() else size
+    rotor, viscous, coulomb = MOTOR_CLASSES.get(key, MOTOR_CLASSES["54-100"])
+    return JointModelConfig(rotor, gear_ratio, 0.05, viscous, coulomb)
 
 
 class JointModel:

@@ -63,20 +63,23 @@ class ControlMemory:
         self._ind_start = min((it.address for it in data_items), default=0)
         self._ind_end = self._ind_start + len(data_items)
         self._ind_addr_start = min((it.address for it in addr_items), default=0)
+        # name -> (unpack_from, pack_into, address): get/set without Item lookups (hot path).
+        self._codec = {
+            it.name: (it.struct.unpack_from, it.struct.pack_into, it.address) for it in model.table
+        }
 
     def item(self, name: str) -> Item:
         """The model's item called ``name``."""
         return self.model.item(name)
 
     def get(self, name: str) -> int:
-        """Raw value of item ``name``."""
-        item = self.model.item(name)
-        return item.decode(self.data, item.address)
+        """Raw value of item ``name`` (KeyError for a name the model does not have)."""
+        unpack, _, address = self._codec[name]
+        return int(unpack(self.data, address)[0])
 
     def set(self, name: str, value: int) -> None:
         """Store a raw value without any rule (the device itself, or a test, does this)."""
-        item = self.model.item(name)
-        item.pack_into(self.data, item.address, value)
+        self.model.item(name).pack_into(self.data, self._codec[name][2], value)
         self.version += 1
 
     def has(self, name: str) -> bool:
@@ -102,9 +105,11 @@ class ControlMemory:
         end = address + length
         if address < 0 or length < 1 or end > self.size:
             return ErrorNumber.ACCESS, b""
-        direct = end <= self._ind_start or address >= self._ind_end
-        if direct and self._defined.find(0, address, end) < 0:
-            return OK, bytes(self.data[address:end])
+        if end <= self._ind_start or address >= self._ind_end:
+            # Undefined bytes are never written, so they hold 0 already.
+            if self.undefined_zeros or self._defined.find(0, address, end) < 0:
+                return OK, bytes(self.data[address:end])
+            return ErrorNumber.ACCESS, b""
         out = bytearray(length)
         for i in range(length):
             at = self._target(address + i)

@@ -72,7 +72,10 @@ class MotorModel:
         self.tick_rad = tables.rad_per_tick(model.resolution)
         self.resolution = model.resolution
         self.scaling = config.scaling(model.family)
-        self._items = {name: model.item(name) for name in self._present_names(memory)}
+        self._present = [
+            (name, item.struct.pack_into, item.address, item.min, item.max)
+            for name, item in ((n, model.item(n)) for n in self._present_names(memory))
+        ]
         self.current_a = 0.0
         self.temperature_c = config.ambient_temperature_c
         self.voltage_v = config.supply_voltage_v
@@ -231,5 +234,5 @@ class MotorModel:
             - self.turn_offset_ticks,
         }
         data = self.mem.data
-        for name, item in self._items.items():
-            item.pack_into(data, item.address, max(item.min, min(item.max, values[name])))
+        for name, pack, address, low, high in self._present:
+            pack(data, address, max(low, min(high, values[name])))

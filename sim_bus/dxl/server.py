@@ -31,6 +31,27 @@ from typing import Literal
 from sim_bus.dxl.chain import Chain
 from sim_bus.dxl.endpoints import Endpoint, PtyEndpoint, TcpEndpoint
 from sim_bus.dxl.errors import ServerError
+from sim_bus.dxl.wire import BITS_PER_BYTE, Transaction
+
+
+def release_offsets(
+    transactions: Sequence[Transaction], baud_bps: int, wire_delay: bool
+) -> list[tuple[float, bytes]]:
+    """``(release time [s] after the last request byte arrived, reply bytes)`` per reply.
+
+    Without ``wire_delay`` everything is released at once (offset 0). With it, each reply
+    comes when the simulated wire would have finished delivering it; a second instruction in
+    the same burst starts when the first transaction ended.
+    """
+    out = []
+    base = 0.0
+    for tx in transactions:
+        request_s = tx.request_bytes * BITS_PER_BYTE / baud_bps
+        for reply in tx.replies:
+            out.append((base + reply.end_s - request_s if wire_delay else 0.0, reply.data))
+        if wire_delay:
+            base += tx.duration_s - request_s
+    return out
 
 
 class BusServer:
@@ -83,6 +104,11 @@ class BusServer:
     def addresses(self) -> list[str]:
         """Where to connect, one per chain: a pty path or a ``socket://`` URL."""
         return [e.address for e in self.endpoints]
+
+    @property
+    def running(self) -> bool:
+        """Whether the serving thread is alive."""
+        return self._thread is not None and self._thread.is_alive()
 
     # --- lifecycle ----------------------------------------------------------------------
     def start(self) -> BusServer:
@@ -207,15 +233,9 @@ class BusServer:
         chain, queue = self.chains[k], self._release[k]
         with self.lock:
             transactions = chain.process(data)
-        base = queue[-1][0] if queue else now
-        base = max(base, now)
-        for tx in transactions:
-            request_s = tx.request_bytes * 10 / chain.baud_bps
-            for reply in tx.replies:
-                offset = reply.end_s - request_s if self.wire_delay else 0.0
-                queue.append((base + round(offset * 1e9), reply.data))
-            if self.wire_delay:
-                base += round((tx.duration_s - request_s) * 1e9)
+        base = max(queue[-1][0] if queue else now, now)
+        for offset_s, reply in release_offsets(transactions, chain.baud_bps, self.wire_delay):
+            queue.append((base + round(offset_s * 1e9), reply))
         self._release_due(now)
 
     def _release_due(self, now: int) -> None:
