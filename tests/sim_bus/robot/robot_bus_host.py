@@ -39,6 +39,16 @@ class TinyHost:
                 if isinstance(item, Packet) and item.is_status:
                     return item
 
+    def drain(self, chain: str) -> list[Packet]:
+        """Every status packet that arrives within the timeout (e.g. a Sync Read's replies)."""
+        transport: Transport = self.sim.transports[chain]
+        packets = []
+        while (count := transport.read_into(self._buffer, 1, TIMEOUT_S)) > 0:
+            self.replies[chain] += self._buffer[:count]
+            items = self.parsers[chain].feed(self._buffer[:count])
+            packets += [p for p in items if isinstance(p, Packet) and p.is_status]
+        return packets
+
     def ping(self, chain: str, dxl_id: int) -> Packet | None:
         return self.transact(chain, build_ping(dxl_id))
 
