@@ -19,6 +19,10 @@ Quick start (in-process)::
     chain, = build_chains(parse_motors("H54-200-S500-R:1-3"), seed=1)
     wire = InProcessTransport(chain)   # a protocol.transport.Transport
     chain.advance(0.005)               # run the motors' 1 kHz loops for one 5 ms cycle
+
+A physics plant takes over a motor's joint with ``chain.attach_joint(dxl_id, plant_joint)``
+(any :class:`sim_bus.joint.Joint`); the plant then integrates it, and calls
+``chain.advance(dt)`` once per physics step before stepping itself.
 """
 
 from sim_bus.dxl.chain import Chain
@@ -26,7 +30,7 @@ from sim_bus.dxl.config import DeviceConfig, LoopScaling
 from sim_bus.dxl.device import Device, Outcome
 from sim_bus.dxl.errors import DxlSimError, ServerError, SpecError, UnknownMotorError
 from sim_bus.dxl.faults import FaultDecision, FaultInjector, FaultKind, FaultRule
-from sim_bus.dxl.joint_model import JointModel, JointModelConfig
+from sim_bus.dxl.joint_model import JointModel, JointModelConfig, default_joint_config
 from sim_bus.dxl.server import BusServer
 from sim_bus.dxl.spec import ChainSpec, FaultSpec, build_chains, parse_fault, parse_motors
 from sim_bus.dxl.transport import InProcessTransport
@@ -55,6 +59,7 @@ __all__ = [
     "Transaction",
     "UnknownMotorError",
     "build_chains",
+    "default_joint_config",
     "parse_fault",
     "parse_motors",
 ]

@@ -28,6 +28,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Literal
 
+from sim_bus.dxl.errors import DxlSimError
+
 UndefinedRead = Literal["zeros", "access_error"]
 FastReadUnsupported = Literal["silence", "instruction_error"]
 
@@ -91,6 +93,24 @@ class DeviceConfig:
     thermal_time_constant_s: float = 600.0
     heating_c_per_a2: float = 0.58
     turnaround_s: float = 0.0
+
+    def __post_init__(self) -> None:
+        positive = ("control_rate_hz", "thermal_time_constant_s")
+        bad = [name for name in positive if not getattr(self, name) > 0.0]
+        bad += [
+            n
+            for n in ("current_noise_a", "voltage_noise_v", "turnaround_s")
+            if getattr(self, n) < 0
+        ]
+        if not 0.0 < self.gear_efficiency <= 1.0:
+            bad.append("gear_efficiency")
+        if self.undefined_read not in ("zeros", "access_error"):
+            bad.append("undefined_read")
+        if self.fast_read_unsupported not in ("silence", "instruction_error"):
+            bad.append("fast_read_unsupported")
+        if bad:
+            values = ", ".join(f"{name}={getattr(self, name)!r}" for name in bad)
+            raise DxlSimError(f"DeviceConfig: invalid {values}")
 
     def fast_read(self, family: str) -> bool:
         """Whether a motor of ``family`` answers Fast Sync/Bulk Read."""

@@ -193,6 +193,7 @@ class Device:
         return self.status(OK, bytes(self.memory.data[0:2]) + bytes(self.memory.data[6:7]))
 
     def read(self, address: int, length: int) -> Outcome:
+        """Read (0x02): present registers refreshed first, then the table rules."""
         self.motor.refresh()
         error, data = self.memory.read(address, length)
         return self.status(error, data)
@@ -210,6 +211,7 @@ class Device:
         return OK, plan
 
     def write(self, address: int, data: bytes) -> Outcome:
+        """Write (0x03): checked as a whole (memory rules, shutdown latch), then stored."""
         error, plan = self._plan(address, data)
         if error:
             return self.status(error)
@@ -219,6 +221,7 @@ class Device:
         return self.status()
 
     def reg_write(self, address: int, data: bytes) -> Outcome:
+        """Reg Write (0x04): checked now, stored for the next Action."""
         error, _ = self._plan(address, data)
         if error:
             return self.status(error)
@@ -227,6 +230,7 @@ class Device:
         return self.status()
 
     def action(self) -> Outcome:
+        """Action (0x05): execute the registered write."""
         if self._registered is None:
             return self.status(ErrorNumber.INSTRUCTION)
         address, data = self._registered
@@ -235,17 +239,20 @@ class Device:
         return self.write(address, data)
 
     def reboot(self) -> Outcome:
+        """Reboot (0x08): clear Hardware Error Status, then the power-on state."""
         self.memory.set("hardware_error_status", 0)
         self.boot()
         return self.status()
 
     def factory_reset(self, option: int) -> Outcome:
+        """Factory Reset (0x06) with option 0xFF, 0x01 or 0x02, then reboot."""
         keep = {FactoryResetOption.ALL: (), FactoryResetOption.ALL_EXCEPT_ID: ("id",)}
         names = keep.get(FactoryResetOption(option), ("id", "baud_rate"))
         self.memory.reset("EEPROM", frozenset(names))
         return self.reboot()
 
     def clear(self, params: bytes) -> Outcome:
+        """Clear (0x10): reset the multi-turn count (only the defined parameters)."""
         if not self.config.supports_clear:
             return self.status(ErrorNumber.INSTRUCTION)
         if params != CLEAR_MULTI_TURN_PARAMS:
@@ -257,6 +264,7 @@ class Device:
         return self.status()
 
     def backup(self, restore: bool) -> Outcome:
+        """Control Table Backup (0x20): store, or restore and reboot."""
         if not self.backup_supported:
             return self.status(ErrorNumber.INSTRUCTION)
         if self.torque_on or (restore and self._backup is None):

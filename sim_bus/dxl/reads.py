@@ -13,13 +13,15 @@
   Error status after it if its ``fast_read_unsupported`` is ``"instruction_error"``. A segment
   whose read failed (e.g. Access Error) carries the ERR byte and zero data of the asked length.
   Only the first contributor's Return Delay Time counts unless ``fast_delay_compounds``.
+  A combined reply whose LEN would pass 1024 (the Python SDK's limit, which the codec
+  enforces) is not sent at all.
 """
 
 from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from protocol.dxl import ErrorNumber, build_fast_reply
+from protocol.dxl import DxlArgumentError, ErrorNumber, build_fast_reply
 from sim_bus.dxl.wire import FAST_REPLY_OVERHEAD, WireClock
 
 if TYPE_CHECKING:
@@ -94,8 +96,9 @@ def _fast_read(chain: Chain, wire: WireClock, items: list[tuple[int, int, int]])
         else:
             delay = device.return_delay_s + decision.delay_s
         segments.append((dxl_id, outcome.error, data))
-    if segments:
-        wire.reply(0xFE, _packet(chain, segments, items, corrupt), delay, pauses)
+    packet = _packet(chain, segments, items, corrupt) if segments else b""
+    if packet:
+        wire.reply(0xFE, packet, delay, pauses)
     for device, decision in refusals:
         outcome = device.status(ErrorNumber.INSTRUCTION)
         chain.send(wire, device, device.dxl_id, outcome, decision, READ_LEVEL)
@@ -109,7 +112,10 @@ def _packet(
 ) -> bytes:
     """The combined reply, cut after the last contributor if the list is not complete."""
     placeholders = [(i, 0, bytes(n)) for i, _, n in items[len(segments) :]]
-    full = build_fast_reply(segments + placeholders)
+    try:
+        full = build_fast_reply(segments + placeholders)
+    except DxlArgumentError:
+        return b""  # LEN past 1024: receivers drop such packets; the emulator sends none
     starts = [FAST_REPLY_OVERHEAD]
     for _, _, data in segments:
         starts.append(starts[-1] + len(data) + 4)

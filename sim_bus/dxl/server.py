@@ -75,6 +75,8 @@ class BusServer:
     ) -> None:
         if not chains:
             raise ServerError("nothing to serve: no chains")
+        if kind not in ("pty", "tcp"):
+            raise ServerError(f"endpoint kind {kind!r} is not 'pty' or 'tcp'")
         self.chains = list(chains)
         self.endpoints: list[Endpoint] = []
         try:
@@ -225,6 +227,10 @@ class BusServer:
                 data = endpoint.on_readable(fd)
                 if data:
                     self._execute(k, data)
+                if isinstance(endpoint, TcpEndpoint) and endpoint.disconnected:
+                    endpoint.disconnected = False
+                    with self.lock:
+                        self.chains[k].flush()  # a half-sent packet dies with its client
 
     def _execute(self, k: int, data: bytes) -> None:
         now = time.monotonic_ns()

@@ -47,7 +47,8 @@ def read_lines(fd: int, count: int, end: float) -> list[str]:
     return lines[:count]
 
 
-def test_sim_serve_prints_one_pty_per_chain_answers_and_stops_on_sigterm() -> None:
+@pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGINT])
+def test_sim_serve_prints_one_pty_per_chain_answers_and_stops_on_a_signal(stop: int) -> None:
     command = [sys.executable, "-m", "tools.cli", "sim", "serve", "--pty", "--seed", "2"]
     command += ["--motors", "H54-200-S500-R:1,2;PH54-200-S500-R:3", "--duration", "60"]
     proc = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
@@ -63,7 +64,7 @@ def test_sim_serve_prints_one_pty_per_chain_answers_and_stops_on_sigterm() -> No
             got = parser.feed(port.read(64))
         port.close()
         assert got and got[0].dxl_id == 3 and got[0].params[:2] == (2020).to_bytes(2, "little")
-        proc.send_signal(signal.SIGTERM)
+        proc.send_signal(stop)
         assert proc.wait(timeout=10) == 0
         assert "chain 2: " + paths[1] in proc.stderr.read().decode()
     finally:

@@ -258,6 +258,27 @@ def test_indirect_data_maps_the_present_block(bus_factory: BusFactory) -> None:
     assert layout.decode(indirect)["present_position"] == round(-0.5 * 501923 / 6.283185307179586)
 
 
+def test_indirect_data_writes_reach_their_target_items(bus_factory: BusFactory) -> None:
+    bus = bus_factory(PRO)
+    goal = bus.model.item("goal_position")
+    targets = b"".join((goal.address + k).to_bytes(2, "little") for k in range(4))
+    assert bus.status(dxl.build_write(1, 49, targets)).error == 0  # Indirect Address 1..4
+    assert bus.status(dxl.build_write(1, 634, goal.encode(-4321))).error == 0
+    assert bus.read(1, "goal_position") == -4321
+    assert bus.status(dxl.build_write(1, 634, b"\x00\x00")).error == E.DATA_LENGTH
+    assert bus.status(dxl.build_write(1, 634, goal.encode(300000))).error == E.DATA_LIMIT
+
+
+def test_reboot_turns_torque_off_and_keeps_eeprom(bus_factory: BusFactory) -> None:
+    bus = bus_factory(PRO)
+    assert bus.write(2, "return_delay_time", 12) == 0
+    assert bus.write(2, "torque_enable", 1) == 0
+    assert bus.write(2, "status_return_level", 2) == 0
+    assert bus.status(dxl.build_reboot(2)).error == 0
+    assert bus.read(2, "torque_enable") == 0
+    assert bus.read(2, "return_delay_time") == 12
+
+
 def test_present_voltage_temperature_and_moving(bus_factory: BusFactory) -> None:
     bus = bus_factory(PRO)
     assert 235 <= bus.read(1, "present_input_voltage") <= 245  # 24 V supply, 0.1 V units

@@ -193,3 +193,10 @@ def test_whole_control_steps_and_unknown_constants() -> None:
         Device("L54-50-S500-R", 1)
     given = Device("L54-50-S500-R", 1, config=DeviceConfig(torque_constant_nm_per_a=3.0))
     assert given.motor.kt == 3.0
+
+
+def test_device_config_is_validated() -> None:
+    with pytest.raises(DxlSimError, match=r"gear_efficiency=1\.5"):
+        DeviceConfig(gear_efficiency=1.5)
+    with pytest.raises(DxlSimError, match="control_rate_hz=0"):
+        DeviceConfig(control_rate_hz=0)

@@ -41,6 +41,26 @@ def test_tcp_endpoint_serves_pyserial_socket_clients() -> None:
         port.close()
 
 
+def test_tcp_disconnect_drops_a_half_sent_packet() -> None:
+    (chain,) = build_chains(parse_motors("H54-200-S500-R:1"))
+    with BusServer([chain], kind="tcp") as server:
+        port = serial.serial_for_url(server.addresses[0], timeout=0.05)
+        port.write(dxl.build_ping(1)[:4])
+        port.close()
+        end = time.monotonic() + DEADLINE_S
+        while time.monotonic() < end:
+            with server.lock:
+                if chain.discards:
+                    break
+            time.sleep(0.005)
+        with server.lock:
+            assert [d.reason for d in chain.discards] == [dxl.DiscardReason.TRUNCATED]
+        again = serial.serial_for_url(server.addresses[0], timeout=0.05)
+        again.write(dxl.build_ping(1))
+        assert len(read_packets(again, 1)) == 1
+        again.close()
+
+
 def test_release_offsets_follow_the_simulated_wire() -> None:
     (chain,) = build_chains(parse_motors("H54-200-S500-R:1-3"))  # 500 us return delay each
     transactions = chain.process(dxl.build_sync_read(611, 12, [1, 2, 3]))
