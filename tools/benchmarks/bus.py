@@ -114,7 +114,7 @@ def wire_figures() -> dict[str, float | int | bool]:
                     out[f"{key}_fits_5ms"] = max(times) < CYCLE_S
                     if len(times) > 1:
                         out[f"{key}_sequential_wire_time_per_cycle_ms"] = sum(times) * 1e3
-                    if baud == BAUDS[0] and rdt == 0:
+                    if layout == "1chain" and baud == BAUDS[0] and rdt == 0:
                         sw, request = runners[-1].sizes
                         out[f"{name}_{layout}_sync_write_bytes"] = sw
                         out[f"{name}_{layout}_read_request_bytes"] = request
