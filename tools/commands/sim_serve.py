@@ -6,7 +6,10 @@ import argparse
 import sys
 
 NAME = ("sim", "serve")
-HELP = "serve emulated DYNAMIXEL motor chains on ptys or 127.0.0.1 TCP ports until stopped"
+HELP = (
+    "serve emulated DYNAMIXEL motor chains (or, with --robot, the whole simulated robot) on "
+    "ptys or 127.0.0.1 TCP ports until stopped"
+)
 
 EPILOG = """\
 motor specification (--motors):
@@ -25,6 +28,12 @@ fault specification (--fault, repeatable):
        chain (1-based chain number, needed when the ID is on several chains)
   examples: drop:3,p=0.1   corrupt:5,next=2   delay:4,ms=2   remove:7   hwerror:2,bits=0x20
 
+whole robot (--robot): the PyBullet plant behind the robot description's three chains
+(right_leg, left_leg, arms; 4 Mbps, torque off, Return Delay 250) and, with --can-pty, the
+IMU and ankle F/T nodes on an SLCAN pty (python-can interface "slcan"); physics paced at
+--realtime-factor times the wall clock; stdout: one "NAME ADDRESS" line per chain, then
+"can PTY". --motors, --baud, --return-delay, --fault and the other chain options do not apply.
+
 output: one line per chain on stdout, where to connect (a pty path such as /dev/pts/5 for
 pyserial or ROBOTIS's PortHandler, or socket://127.0.0.1:PORT for pyserial); a description
 on stderr. Runs until SIGINT/SIGTERM (or --duration). The motors' Baud Rate registers are set
@@ -35,7 +44,15 @@ to --baud (a pty ignores the rate; wire time is modelled at it).
 def configure(parser: argparse.ArgumentParser) -> None:
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
     parser.epilog = EPILOG
-    parser.add_argument("--motors", required=True, metavar="SPEC", help="chains and motors")
+    parser.add_argument("--motors", metavar="SPEC", help="chains and motors (unless --robot)")
+    parser.add_argument("--robot", action="store_true", help="serve the whole simulated robot")
+    parser.add_argument("--can-pty", action="store_true", help="--robot: sensors on an SLCAN pty")
+    parser.add_argument(
+        "--realtime-factor", type=float, default=1.0, metavar="X", help="--robot: pace (1)"
+    )
+    parser.add_argument(
+        "--terrain", choices=("flat", "bricks"), default="flat", help="--robot: terrain"
+    )
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--pty", action="store_true", help="one pty per chain (the default)")
     where.add_argument(
@@ -82,6 +99,12 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f"--tcp {args.tcp}: not a TCP port (1..65535)")
     if args.duration is not None and args.duration <= 0:
         raise CliError(f"--duration {args.duration}: must be > 0 s")
+    if args.robot:
+        from sim_bus.robot.server import options_from, serve_robot
+
+        return serve_robot(options_from(args))
+    if not args.motors:
+        raise CliError("--motors SPEC is required (or --robot)")
     specs = parse_motors(args.motors)
     config = DeviceConfig(
         undefined_read=args.undefined_read.replace("-", "_"),
