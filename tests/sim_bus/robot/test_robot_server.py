@@ -6,6 +6,7 @@ from __future__ import annotations
 import io
 import os
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -19,6 +20,7 @@ from protocol.dxl import Packet, StreamParser, build_ping
 from sim_bus.robot import RobotSimError
 from sim_bus.robot.realtime import RobotServer
 from sim_bus.robot.server import ServeOptions, serve_robot
+from tools import cli
 
 DEADLINE_S = 20.0
 H54_100_MODEL_NUMBER = 53768
@@ -100,6 +102,19 @@ def test_serve_robot_prints_the_endpoints_and_stops_after_the_duration() -> None
     names = [line.split(" ")[0] for line in out.getvalue().splitlines()]
     assert names == ["right_leg", "left_leg", "arms"]
     assert "stopped after" in err.getvalue()
+
+
+def test_strider_sim_serve_robot_runs_the_robot_server(capsys: pytest.CaptureFixture[str]) -> None:
+    with socket.socket() as probe:  # a free base port (the three chains take it and the next 2)
+        probe.bind(("127.0.0.1", 0))
+        base = probe.getsockname()[1]
+    argv = ["sim", "serve", "--robot", "--tcp", str(base), "--duration", "0.3"]
+    assert cli.main([*argv, "--terrain", "bricks", "--realtime-factor", "2"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == f"right_leg socket://127.0.0.1:{base}"
+    assert [line.split()[0] for line in lines] == ["right_leg", "left_leg", "arms"]
+    assert cli.main(["sim", "serve"]) == 2
+    assert "--motors SPEC is required (or --robot)" in capsys.readouterr().err
 
 
 def test_bad_options_are_refused() -> None:
