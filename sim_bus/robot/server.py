@@ -17,15 +17,15 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import os
 import sys
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal, TextIO
 
 from sim_bus.robot.config import RobotSimConfig, TerrainName
 from sim_bus.robot.errors import RobotSimError
 from sim_bus.robot.realtime import RobotServer
+from sim_bus.robot.stdio import c_stdout_to_stderr
 
 
 @dataclass(frozen=True)
@@ -48,20 +48,6 @@ class ServeOptions:
             raise RobotSimError(f"realtime factor {self.realtime_factor}: must be > 0")
         if self.duration_s is not None and not self.duration_s > 0.0:
             raise RobotSimError(f"duration {self.duration_s}: must be > 0 s")
-
-
-@contextlib.contextmanager
-def c_stdout_to_stderr() -> Iterator[None]:
-    """Send what C code writes to file descriptor 1 to 2 meanwhile (PyBullet prints
-    ``argv[0]=`` on every connect), so that stdout carries only the endpoint lines."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    try:
-        os.dup2(2, 1)
-        yield
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
 
 
 def serve_robot(

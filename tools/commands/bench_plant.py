@@ -58,6 +58,7 @@ def _report(f: dict[str, object]) -> str:
 
 
 def run(args: argparse.Namespace) -> int:
+    from sim_bus.robot.stdio import c_stdout_to_stderr
     from tools.benchmarks.plant import bench_plant
     from tools.errors import CliError
 
@@ -65,7 +66,8 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f"--duration {args.duration}: must be > 0 s")
     if args.baseline_steps < 100:
         raise CliError(f"--baseline-steps {args.baseline_steps}: at least 100")
-    figures = bench_plant(args.duration, args.seed, args.terrain, args.baseline_steps)
+    with c_stdout_to_stderr():  # PyBullet prints to fd 1: keep stdout for the JSON object
+        figures = bench_plant(args.duration, args.seed, args.terrain, args.baseline_steps)
     if args.json:
         print(_report(figures), file=sys.stderr)
         print(json.dumps(figures))

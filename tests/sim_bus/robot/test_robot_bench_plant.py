@@ -25,10 +25,11 @@ NUMBERS = (
 )
 
 
-def test_bench_plant_json(capsys: pytest.CaptureFixture[str]) -> None:
+def test_bench_plant_json(capfd: pytest.CaptureFixture[str]) -> None:
+    """capfd: the JSON object must be all of file descriptor 1 (PyBullet prints there)."""
     argv = ["bench", "plant", "--json", "--duration", "0.5", "--baseline-steps", "200"]
     assert cli.main(argv) == 0
-    captured = capsys.readouterr()
+    captured = capfd.readouterr()
     result = json.loads(captured.out)
     for key in NUMBERS:
         assert isinstance(result[key], float) and result[key] > -1e-3, key
