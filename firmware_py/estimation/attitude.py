@@ -1,0 +1,255 @@
+"""IMU attitude filter: gyro integration with accelerometer tilt correction (Mahony).
+
+The orientation is the unit quaternion ``(w, x, y, z)`` (Hamilton) rotating IMU-frame vectors
+into the world frame (world z up), as in :class:`~firmware_py.runtime.state.ImuState`.
+
+Each step the gyro rate minus the bias estimate is integrated exactly over ``dt``. The
+specific force measured at rest points up (+g along the IMU's up axis), so the cross product of
+its direction with the up axis the filter believes, ``e = a_hat x (R^T e_z)``, is the small
+rotation that would align the two: ``tilt_gain * e`` is added to the rate and ``bias_gain * e``
+is integrated into the gyro bias. ``e`` is perpendicular to the up axis, so the correction never
+touches yaw: yaw is the gyro's alone. The correction fades out when the specific force's norm is
+far from g (impacts, pushes). During a short start-up window the gain is higher, and if the
+robot stands still the gyro's mean becomes the bias of all three axes.
+
+Scalar maths on Python floats (the vectors are 3 and 4 long): nothing survives a call.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from firmware_py.estimation.config import AttitudeConfig
+
+
+def rotation_from_quaternion_wxyz(q: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """3x3 rotation matrix of the unit quaternion ``q`` (w, x, y, z), written into ``out``."""
+    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    out[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+    out[0, 1] = 2.0 * (x * y - z * w)
+    out[0, 2] = 2.0 * (x * z + y * w)
+    out[1, 0] = 2.0 * (x * y + z * w)
+    out[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+    out[1, 2] = 2.0 * (y * z - x * w)
+    out[2, 0] = 2.0 * (x * z - y * w)
+    out[2, 1] = 2.0 * (y * z + x * w)
+    out[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+    return out
+
+
+def acceleration_in_world_m_s2(
+    q: np.ndarray, specific_force_m_s2: np.ndarray, gravity_m_s2: float, out: np.ndarray
+) -> np.ndarray:
+    """The IMU's linear acceleration in world ``a = R f + (0, 0, -g)`` [m/s^2] into ``out``.
+
+    ``q`` (w, x, y, z) is the IMU's orientation, ``f`` its specific force in IMU axes.
+    """
+    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    fx, fy, fz = (
+        float(specific_force_m_s2[0]),
+        float(specific_force_m_s2[1]),
+        float(specific_force_m_s2[2]),
+    )
+    out[0] = (
+        (1.0 - 2.0 * (y * y + z * z)) * fx + 2.0 * (x * y - z * w) * fy + 2.0 * (x * z + y * w) * fz
+    )
+    out[1] = (
+        2.0 * (x * y + z * w) * fx + (1.0 - 2.0 * (x * x + z * z)) * fy + 2.0 * (y * z - x * w) * fz
+    )
+    out[2] = (
+        2.0 * (x * z - y * w) * fx
+        + 2.0 * (y * z + x * w) * fy
+        + (1.0 - 2.0 * (x * x + y * y)) * fz
+        - gravity_m_s2
+    )
+    return out
+
+
+def quaternion_multiply_wxyz(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """Hamilton product ``a * b`` of (w, x, y, z) quaternions into ``out`` (may alias a or b)."""
+    aw, ax, ay, az = float(a[0]), float(a[1]), float(a[2]), float(a[3])
+    bw, bx, by, bz = float(b[0]), float(b[1]), float(b[2]), float(b[3])
+    out[0] = aw * bw - ax * bx - ay * by - az * bz
+    out[1] = aw * bx + ax * bw + ay * bz - az * by
+    out[2] = aw * by - ax * bz + ay * bw + az * bx
+    out[3] = aw * bz + ax * by - ay * bx + az * bw
+    return out
+
+
+def quaternion_from_tilt_wxyz(
+    specific_force_m_s2: np.ndarray, yaw_rad: float, out: np.ndarray
+) -> np.ndarray:
+    """Orientation with the roll and pitch a resting accelerometer reads, and ``yaw_rad``.
+
+    Roll = atan2(f_y, f_z), pitch = atan2(-f_x, hypot(f_y, f_z)); q = Rz(yaw) Ry(pitch) Rx(roll).
+    """
+    fx, fy, fz = (float(v) for v in specific_force_m_s2)
+    roll = math.atan2(fy, fz)
+    pitch = math.atan2(-fx, math.hypot(fy, fz))
+    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
+    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
+    cy, sy = math.cos(0.5 * yaw_rad), math.sin(0.5 * yaw_rad)
+    out[0] = cy * cp * cr + sy * sp * sr
+    out[1] = cy * cp * sr - sy * sp * cr
+    out[2] = cy * sp * cr + sy * cp * sr
+    out[3] = sy * cp * cr - cy * sp * sr
+    return out
+
+
+def tilt_error(q: np.ndarray, specific_force_m_s2: np.ndarray) -> tuple[float, float, float, float]:
+    """``(e_x, e_y, e_z, |f|)``: measured-up x believed-up, in IMU axes, and the force norm.
+
+    ``|e|`` is the sine of the tilt error; zero vector when the force is zero.
+    """
+    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    # Believed up axis in IMU axes: R^T e_z, the third row of R.
+    ux = 2.0 * (x * z - w * y)
+    uy = 2.0 * (y * z + w * x)
+    uz = w * w - x * x - y * y + z * z
+    fx, fy, fz = (float(v) for v in specific_force_m_s2)
+    norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+    if norm <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    fx, fy, fz = fx / norm, fy / norm, fz / norm
+    return fy * uz - fz * uy, fz * ux - fx * uz, fx * uy - fy * ux, norm
+
+
+def integrate_quaternion_wxyz(
+    q: np.ndarray, wx: float, wy: float, wz: float, dt_s: float
+) -> np.ndarray:
+    """``q <- q * exp(omega dt / 2)`` in place (body rate [rad/s], exact for constant rate)."""
+    angle = math.sqrt(wx * wx + wy * wy + wz * wz) * dt_s
+    half = 0.5 * angle
+    # sin(half) / |omega|, with its limit dt / 2 for a vanishing rate.
+    scale = math.sin(half) / angle * dt_s if angle > 1e-12 else 0.5 * dt_s
+    dw, dx, dy, dz = math.cos(half), wx * scale, wy * scale, wz * scale
+    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    nw = w * dw - x * dx - y * dy - z * dz
+    nx = w * dx + x * dw + y * dz - z * dy
+    ny = w * dy - x * dz + y * dw + z * dx
+    nz = w * dz + x * dy - y * dx + z * dw
+    norm = math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
+    q[0], q[1], q[2], q[3] = nw / norm, nx / norm, ny / norm, nz / norm
+    return q
+
+
+class AttitudeFilter:
+    """The complementary filter's state: orientation IMU -> world (w, x, y, z), gyro bias.
+
+    ``quaternion_wxyz``, ``gyro_bias_rad_s`` and ``angular_velocity_rad_s`` (the gyro minus
+    the bias, IMU axes) are updated in place by :meth:`update`.
+    Until the first update (or after :meth:`reset` without a quaternion) the filter is not
+    initialised; the first update takes roll and pitch from the accelerometer.
+    """
+
+    def __init__(self, config: AttitudeConfig, gravity_m_s2: float) -> None:
+        self.config = config
+        self.gravity_m_s2 = gravity_m_s2
+        self.quaternion_wxyz = np.array([1.0, 0.0, 0.0, 0.0])
+        self.gyro_bias_rad_s = np.zeros(3)
+        self.angular_velocity_rad_s = np.zeros(3)
+        self._gyro_sum = np.zeros(3)
+        self.reset()
+
+    def reset(self, quaternion_wxyz: np.ndarray | None = None) -> None:
+        """Start over: from ``quaternion_wxyz`` if given, else from the next accelerometer
+        reading; zero bias, start-up window again."""
+        self.initialised = quaternion_wxyz is not None
+        if quaternion_wxyz is not None:
+            np.copyto(self.quaternion_wxyz, quaternion_wxyz)
+            self.quaternion_wxyz /= math.sqrt(float(self.quaternion_wxyz @ self.quaternion_wxyz))
+        self.gyro_bias_rad_s[:] = 0.0
+        self._gyro_sum[:] = 0.0
+        self.elapsed_s = 0.0
+        self._startup_samples = 0
+        self._still = True
+        self._startup_done = self.config.startup_s <= 0.0
+
+    def update(
+        self,
+        gyro_rad_s: np.ndarray,
+        specific_force_m_s2: np.ndarray,
+        imu_quaternion_wxyz: np.ndarray,
+        dt_s: float,
+        acceleration_in_world_m_s2: np.ndarray | None = None,
+    ) -> np.ndarray:
+        """One step [s]: gyro and specific force in IMU axes; ``imu_quaternion_wxyz`` (the
+        IMU's own orientation output) is read only to initialise. Until initialised (in free
+        fall without an IMU orientation) the orientation is only integrated.
+
+        ``acceleration_in_world_m_s2``: the body's linear acceleration as estimated elsewhere
+        (the CoM filter's, last cycle) [m/s^2]. The tilt correction fades out as its
+        horizontal part grows: the accelerometer then reads more than gravity. (Subtracting
+        it from the specific force instead was tried: that estimate contains the IMU's own
+        tilt error, so the correction only slowed down, and pushes still pulled the tilt.)
+        """
+        c = self.config
+        q = self.quaternion_wxyz
+        if not self.initialised:
+            self._initialise(specific_force_m_s2, imu_quaternion_wxyz)
+        weight = 1.0
+        if acceleration_in_world_m_s2 is not None:
+            a = acceleration_in_world_m_s2
+            horizontal = math.hypot(float(a[0]), float(a[1]))
+            weight = max(0.0, 1.0 - horizontal / c.horizontal_accel_gate_m_s2)
+        ex, ey, ez, norm = tilt_error(q, specific_force_m_s2)
+        weight *= max(0.0, 1.0 - abs(norm - self.gravity_m_s2) / c.accel_gate_m_s2)
+        startup = not self._startup_done
+        kp = (c.startup_tilt_gain_per_s if startup else c.tilt_gain_per_s) * weight
+        gx, gy, gz = float(gyro_rad_s[0]), float(gyro_rad_s[1]), float(gyro_rad_s[2])
+        if startup:
+            self._accumulate_still_gyro(gx, gy, gz)
+        else:
+            ki_dt = c.bias_gain_per_s2 * weight * dt_s
+            b = self.gyro_bias_rad_s
+            limit = c.max_bias_rad_s
+            b[0] = min(limit, max(-limit, float(b[0]) - ki_dt * ex))
+            b[1] = min(limit, max(-limit, float(b[1]) - ki_dt * ey))
+            b[2] = min(limit, max(-limit, float(b[2]) - ki_dt * ez))
+        b = self.gyro_bias_rad_s
+        rate = self.angular_velocity_rad_s
+        rate[0], rate[1], rate[2] = gx - float(b[0]), gy - float(b[1]), gz - float(b[2])
+        integrate_quaternion_wxyz(
+            q,
+            float(rate[0]) + kp * ex,
+            float(rate[1]) + kp * ey,
+            float(rate[2]) + kp * ez,
+            dt_s,
+        )
+        self.elapsed_s += dt_s
+        if startup and self.elapsed_s >= c.startup_s:
+            self._finish_startup()
+        return q
+
+    def _initialise(self, specific_force_m_s2: np.ndarray, imu_quaternion_wxyz: np.ndarray) -> None:
+        """First orientation: the IMU's own, or the accelerometer's tilt once it reads ~g."""
+        q = self.quaternion_wxyz
+        if self.config.initial_orientation_from_imu:
+            norm = math.sqrt(float(imu_quaternion_wxyz @ imu_quaternion_wxyz))
+            if norm > 0.5:  # a zero or garbage quaternion: fall back to the accelerometer
+                np.divide(imu_quaternion_wxyz, norm, out=q)
+                self.initialised = True
+                return
+        f = specific_force_m_s2
+        norm = math.sqrt(float(f @ f))
+        if abs(norm - self.gravity_m_s2) < self.config.accel_gate_m_s2:
+            quaternion_from_tilt_wxyz(f, 0.0, q)
+            self.initialised = True
+
+    def _accumulate_still_gyro(self, gx: float, gy: float, gz: float) -> None:
+        if math.sqrt(gx * gx + gy * gy + gz * gz) > self.config.still_gyro_rad_s:
+            self._still = False
+        s = self._gyro_sum
+        s[0] += gx
+        s[1] += gy
+        s[2] += gz
+        self._startup_samples += 1
+
+    def _finish_startup(self) -> None:
+        self._startup_done = True
+        if self._still and self._startup_samples > 0:
+            limit = self.config.max_bias_rad_s
+            np.divide(self._gyro_sum, self._startup_samples, out=self.gyro_bias_rad_s)
+            np.clip(self.gyro_bias_rad_s, -limit, limit, out=self.gyro_bias_rad_s)

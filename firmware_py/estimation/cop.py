@@ -1,0 +1,81 @@
+"""Measured centre of pressure from the ankle F/T wrenches.
+
+Each sensor reports the wrench ``(f, tau)`` the foot exerts on the leg, at the sensor origin and
+in sensor axes (z up the leg); the sole plane is ``z = -d`` in those axes, ``d`` the sensor's
+height above the sole. The ground's force acts through the CoP ``p = (p_x, p_y, -d)``, where
+it has no moment about x and y, so ``tau = p x f`` there:
+
+    tau_x = p_y f_z + d f_y   ->   p_x = -(tau_y + f_x d) / f_z
+    tau_y = -d f_x - p_x f_z  ->   p_y =  (tau_x - f_y d) / f_z
+
+(the foot's own weight and inertia below the sensor are neglected: 0.3 kg here). The point is
+moved to world with the sensor frame's pose, and the feet's CoPs are combined weighted by their
+vertical forces. Callers use only feet in contact (``f_z`` well above zero).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def cop_in_sensor_frame(
+    force_n: np.ndarray, torque_nm: np.ndarray, sensor_height_m: float, out: np.ndarray
+) -> np.ndarray:
+    """The CoP [m] of one foot in its sensor frame (3 entries, z = -height) into ``out``.
+
+    ``force_n`` [N] and ``torque_nm`` [N m]: foot on leg, at the sensor origin, sensor axes;
+    ``force_n[2]`` must be non-zero.
+    """
+    fx, fy, fz = float(force_n[0]), float(force_n[1]), float(force_n[2])
+    d = sensor_height_m
+    out[0] = -(float(torque_nm[1]) + fx * d) / fz
+    out[1] = (float(torque_nm[0]) - fy * d) / fz
+    out[2] = -d
+    return out
+
+
+def point_in_world(
+    frame_position_in_world_m: np.ndarray,
+    rotation_frame_to_world: np.ndarray,
+    point_in_frame_m: np.ndarray,
+    out: np.ndarray,
+) -> np.ndarray:
+    """``p_world = t + R p_frame`` [m] into ``out`` (3 entries)."""
+    np.matmul(rotation_frame_to_world, point_in_frame_m, out=out)
+    out += frame_position_in_world_m
+    return out
+
+
+def vertical_force_in_world_n(rotation_sensor_to_world: np.ndarray, force_n: np.ndarray) -> float:
+    """World z component [N] of a force given in sensor axes."""
+    r = rotation_sensor_to_world
+    return float(r[2, 0] * force_n[0] + r[2, 1] * force_n[1] + r[2, 2] * force_n[2])
+
+
+def sensor_height_above_sole_m(
+    sensor_position_in_world_m: np.ndarray,
+    rotation_sensor_to_world: np.ndarray,
+    sole_position_in_world_m: np.ndarray,
+) -> float:
+    """``d`` [m]: the sole frame origin's depth below the sensor origin along the sensor z."""
+    offset = sensor_position_in_world_m - sole_position_in_world_m
+    return float(rotation_sensor_to_world[:, 2] @ offset)
+
+
+def combine_cops_xy(
+    cop_a_xy_m: np.ndarray,
+    weight_a: float,
+    cop_b_xy_m: np.ndarray,
+    weight_b: float,
+    out: np.ndarray,
+) -> np.ndarray:
+    """Weighted mean ``(w_a a + w_b b) / (w_a + w_b)`` of two points (x, y) [m] into ``out``.
+
+    Weights are the vertical forces [N] (>= 0, not both zero); ``out`` may alias an input.
+    """
+    total = weight_a + weight_b
+    wa, wb = weight_a / total, weight_b / total
+    x = wa * float(cop_a_xy_m[0]) + wb * float(cop_b_xy_m[0])
+    y = wa * float(cop_a_xy_m[1]) + wb * float(cop_b_xy_m[1])
+    out[0], out[1] = x, y
+    return out

@@ -1,0 +1,225 @@
+"""The state estimator of the 200 Hz cycle (implements the runtime's ``Estimator``).
+
+One :meth:`StateEstimator.update` per cycle, in this order:
+
+1. attitude: the pelvis IMU's gyro and accelerometer -> IMU orientation (Mahony filter), and
+   from the IMU's mounting the pelvis orientation and angular velocity;
+2. contacts: each foot's F/T vertical force, with hysteresis;
+3. odometry: leg forward kinematics (pinocchio) with that orientation, the pelvis placed so
+   that the stance feet stay where they landed -> the kinematic CoM, the feet's poses;
+4. measured CoP: per foot in contact from its F/T wrench, in world, and combined;
+5. CoM Kalman filter (:class:`~firmware_py.estimation.com_filter.ComStateFilter`): the
+   kinematic CoM, the IMU's acceleration carried to the CoM; DCM = c + v / omega;
+6. push detection against ``state.plan.dcm_desired_in_world_m``.
+
+It writes ``state.estimate`` in place and keeps the rest for the controller and for tests:
+``pelvis_quaternion_wxyz``, ``odometry`` (its ``q``, base position, feet poses), ``v`` (the
+pinocchio velocity: pelvis origin velocity and angular velocity in pelvis axes, joint rates),
+``base_velocity_in_world_m_s``, ``contacts``, ``com.acceleration_m_s2``, ``push``. A foot out
+of contact gets its sole centre as its CoP (there is no pressure to measure); with no foot in
+contact the combined CoP keeps its last value. No per-cycle allocation survives a call.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from firmware_py.errors import FirmwareError
+from firmware_py.estimation.attitude import (
+    AttitudeFilter,
+    acceleration_in_world_m_s2,
+    quaternion_multiply_wxyz,
+)
+from firmware_py.estimation.com_filter import ComStateFilter
+from firmware_py.estimation.config import EstimatorConfig
+from firmware_py.estimation.contact import LEFT, RIGHT, SIDES, FootContacts
+from firmware_py.estimation.cop import (
+    combine_cops_xy,
+    cop_in_sensor_frame,
+    point_in_world,
+    sensor_height_above_sole_m,
+    vertical_force_in_world_n,
+)
+from firmware_py.estimation.odometry import LegOdometry
+from firmware_py.estimation.push import PushDetector, dcm_error_m, unexplained_dcm_rate_m_s
+from firmware_py.model import RobotModel
+from firmware_py.runtime.state import EstimateState, ForceTorqueState, RobotState
+from protocol.robot import RobotDescription
+
+
+class StateEstimator:
+    """Attitude, kinematics, CoM/DCM, measured CoP and push detection, in place.
+
+    ``model`` is the firmware's pinocchio model of ``description`` (default: the model's own;
+    it must have a left and a right foot and the model's joints; the IMU frame, feet and
+    F/T sensors are taken from the model); the estimator runs its kinematics on ``model.data``, so a
+    component that needs the data afterwards runs its own update. ``config`` defaults to
+    :class:`EstimatorConfig`.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        description: RobotDescription | None = None,
+        config: EstimatorConfig | None = None,
+    ) -> None:
+        self.model = model
+        self.description = description if description is not None else model.description
+        sides = sorted(foot.side for foot in self.description.feet)
+        if sides != sorted(SIDES) or self.description.joint_names != model.index.joint_names:
+            raise FirmwareError(
+                f"StateEstimator: description {self.description.name!r} must have feet "
+                f"{sorted(SIDES)} (has {sides}) and the model's joints"
+            )
+        self.config = config if config is not None else EstimatorConfig()
+        c = self.config
+        self.omega_per_s = c.lip_omega_per_s
+        self.attitude = AttitudeFilter(c.attitude, c.gravity_m_s2)
+        self.contacts = FootContacts(c.contact)
+        self.odometry = LegOdometry(model, c.odometry)
+        self.com = ComStateFilter(c.com_filter)
+        self.push = PushDetector(c.push)
+        mounting, self.sensor_height_m = self._fixed_geometry()
+        self._imu_in_pelvis_conjugate_wxyz, self._rotation_imu_to_pelvis = mounting
+        self.pelvis_quaternion_wxyz = np.array([1.0, 0.0, 0.0, 0.0])
+        self.pelvis_angular_velocity_rad_s = np.zeros(3)  # pelvis axes
+        self.imu_acceleration_in_world_m_s2 = np.zeros(3)
+        self.base_velocity_in_world_m_s = np.zeros(3)
+        self.v = np.zeros(model.nv)
+        self.foot_vertical_force_n = [0.0, 0.0]  # LEFT, RIGHT: world z [N], this cycle
+        self._cop_in_sensor = np.zeros(3)
+        self._cop_in_world = np.zeros(3)
+
+    def _fixed_geometry(self) -> tuple[tuple[np.ndarray, np.ndarray], tuple[float, float]]:
+        """The IMU's mounting in the pelvis (conjugate quaternion w x y z, rotation IMU ->
+        pelvis) and each F/T sensor's height above its sole [m], from the neutral pose."""
+        m = self.model
+        m.update_kinematics(m.neutral_configuration())
+        placements = m.data.oMf
+        imu_in_pelvis = placements[m.pelvis_frame_id].inverse() * placements[m.imu_frame_id]
+        quaternion = pin.Quaternion(imu_in_pelvis.rotation)
+        conjugate = np.array([quaternion.w, -quaternion.x, -quaternion.y, -quaternion.z])
+        heights = tuple(
+            sensor_height_above_sole_m(
+                placements[m.ft_frame_id[side]].translation,
+                placements[m.ft_frame_id[side]].rotation,
+                placements[m.sole_frame_id[side]].translation,
+            )
+            for side in SIDES
+        )
+        return (conjugate, np.array(imu_in_pelvis.rotation)), (heights[0], heights[1])
+
+    def reset(self) -> None:
+        """Start over at the next update (attitude, feet placement, filters, push state)."""
+        self.attitude.reset()
+        self.contacts.reset()
+        self.odometry.reset()
+        self.com.reset()
+        self.push.reset()
+
+    def update(self, state: RobotState, dt_s: float) -> None:
+        """Estimate this cycle's state from ``state.joints`` and ``state.sensors`` [dt_s s]."""
+        imu = state.sensors.imu
+        attitude = self.attitude
+        started = self.com.started
+        attitude.update(
+            imu.gyro_rad_s,
+            imu.accel_m_s2,
+            imu.quaternion_wxyz,
+            dt_s,
+            self.com.acceleration_m_s2 if started else None,
+        )
+        quaternion_multiply_wxyz(
+            attitude.quaternion_wxyz,
+            self._imu_in_pelvis_conjugate_wxyz,
+            self.pelvis_quaternion_wxyz,
+        )
+        np.matmul(
+            self._rotation_imu_to_pelvis,
+            attitude.angular_velocity_rad_s,
+            out=self.pelvis_angular_velocity_rad_s,
+        )
+        left, right = state.sensors.ft_left, state.sensors.ft_right
+        self.contacts.update(float(left.force_n[2]), float(right.force_n[2]))
+        odometry = self.odometry
+        odometry.update(
+            state.joints.position_rad,
+            state.joints.velocity_rad_s,
+            self.pelvis_quaternion_wxyz,
+            self.pelvis_angular_velocity_rad_s,
+            self.contacts,
+        )
+        e = state.estimate
+        self._measured_cop(e, left, right)
+        acceleration_in_world_m_s2(
+            attitude.quaternion_wxyz,
+            imu.accel_m_s2,
+            self.config.gravity_m_s2,
+            self.imu_acceleration_in_world_m_s2,
+        )
+        com = self.com
+        com.update(
+            odometry.com_in_world_m,
+            odometry.com_minus_imu_rate_m_s,
+            self.imu_acceleration_in_world_m_s2,
+            e.cop_measured_in_world_m if self.contacts.count > 0 else None,
+            self.omega_per_s,
+            dt_s,
+        )
+        self._write_com_and_velocity(state)
+        error = dcm_error_m(e.dcm_in_world_m, state.plan.dcm_desired_in_world_m)
+        rate = unexplained_dcm_rate_m_s(
+            e.com_position_in_world_m, com.acceleration_m_s2, e.cop_measured_in_world_m,
+            self.omega_per_s,
+        )  # fmt: skip
+        self.push.update(error, rate, state.time_ns, dt_s, e)
+
+    def _measured_cop(
+        self, e: EstimateState, left: ForceTorqueState, right: ForceTorqueState
+    ) -> None:
+        odometry = self.odometry
+        forces = self.foot_vertical_force_n
+        for i, sensor, out in ((LEFT, left, e.cop_left_in_world_m),
+                               (RIGHT, right, e.cop_right_in_world_m)):  # fmt: skip
+            rotation = odometry.rotation_ft_to_world[i]
+            forces[i] = vertical_force_in_world_n(rotation, sensor.force_n)
+            if self.contacts.in_contact[i]:
+                cop_in_sensor_frame(
+                    sensor.force_n, sensor.torque_nm, self.sensor_height_m[i], self._cop_in_sensor
+                )
+                point_in_world(
+                    odometry.ft_in_world_m[i], rotation, self._cop_in_sensor, self._cop_in_world
+                )
+                out[0], out[1] = self._cop_in_world[0], self._cop_in_world[1]
+            else:
+                out[0], out[1] = odometry.sole_in_world_m[i, 0], odometry.sole_in_world_m[i, 1]
+        in_left, in_right = self.contacts.in_contact[LEFT], self.contacts.in_contact[RIGHT]
+        if in_left or in_right:
+            combine_cops_xy(
+                e.cop_left_in_world_m,
+                max(forces[LEFT], 0.0) if in_left else 0.0,
+                e.cop_right_in_world_m,
+                max(forces[RIGHT], 0.0) if in_right else 0.0,
+                e.cop_measured_in_world_m,
+            )
+
+    def _write_com_and_velocity(self, state: RobotState) -> None:
+        """CoM, its velocity and the DCM into the estimate; the base velocity and ``v``."""
+        e = state.estimate
+        com = self.com
+        np.copyto(e.com_position_in_world_m, com.position_m)
+        np.copyto(e.com_velocity_in_world_m_s, com.velocity_m_s)
+        inverse_omega = 1.0 / self.omega_per_s
+        e.dcm_in_world_m[0] = float(com.position_m[0]) + float(com.velocity_m_s[0]) * inverse_omega
+        e.dcm_in_world_m[1] = float(com.position_m[1]) + float(com.velocity_m_s[1]) * inverse_omega
+        # The CoM's velocity is the pelvis origin's plus the one with the origin held.
+        np.subtract(
+            com.velocity_m_s, self.odometry.com_velocity_relative_m_s,
+            out=self.base_velocity_in_world_m_s,
+        )  # fmt: skip
+        rotation = self.model.data.oMf[self.model.pelvis_frame_id].rotation
+        v = self.v
+        np.matmul(self.base_velocity_in_world_m_s, rotation, out=v[0:3])
+        v[3:6] = self.pelvis_angular_velocity_rad_s
+        self.model.index.joints_into_v(state.joints.velocity_rad_s, v)

@@ -1,0 +1,168 @@
+"""Leg forward kinematics and stance-foot odometry for the floating base.
+
+The pelvis orientation comes from the attitude filter and the joint angles from the encoders;
+what is missing is the pelvis position. Forward kinematics with the pelvis at the world origin
+(and the estimated orientation) gives every frame relative to it: ``p_f = p_base + r_f``. A
+stance foot does not move while it is in contact, so its sole stays where it landed, at its
+anchor ``a_i``, and ``p_base = a_i - r_i``; in double support the feet's estimates are averaged
+with weights (their vertical forces above the lift-off threshold, so a foot fades out smoothly
+as it unloads). When a foot touches down, its anchor is latched from the current estimate (the
+base from the feet that were already standing), so the base does not jump at a support switch.
+With no foot in contact the base is held. At the first update both soles are put on the ground
+around the configured midpoint (the world frame's definition).
+
+All outputs are preallocated arrays, rewritten in place; foot rows are ``LEFT`` = 0,
+``RIGHT`` = 1 (:mod:`firmware_py.estimation.contact`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from firmware_py.estimation.config import OdometryConfig
+from firmware_py.estimation.contact import LEFT, RIGHT, SIDES, FootContacts
+from firmware_py.model import RobotModel
+
+
+class LegOdometry:
+    """The floating-base configuration from joints, attitude and foot contacts.
+
+    After :meth:`update`: ``q`` (pinocchio configuration with the estimated pelvis pose),
+    ``base_position_in_world_m``, ``com_in_world_m`` (kinematic CoM), per foot
+    ``sole_in_world_m[i]``, ``ft_in_world_m[i]`` and ``rotation_ft_to_world[i]`` (F/T sensor
+    frame), and ``anchor_in_world_m[i]`` (where foot i landed, valid while in contact).
+    Rates from the joint velocities and the gyro, which need no base velocity:
+    ``com_velocity_relative_m_s`` (the CoM's velocity if the pelvis origin stood still; add
+    the pelvis origin's velocity for the true one) and ``com_minus_imu_rate_m_s`` (d/dt of
+    CoM - IMU position), world axes.
+
+    Runs pinocchio's kinematics on ``model.data`` (it owns that data during the update).
+    """
+
+    def __init__(self, model: RobotModel, config: OdometryConfig) -> None:
+        self.model = model
+        self.config = config
+        self._sole_ids = tuple(model.sole_frame_id[side] for side in SIDES)
+        self._ft_ids = tuple(model.ft_frame_id[side] for side in SIDES)
+        self.q = model.neutral_configuration()
+        self.base_position_in_world_m = np.zeros(3)
+        self.com_in_world_m = np.zeros(3)
+        self.sole_in_world_m = np.zeros((2, 3))
+        self.ft_in_world_m = np.zeros((2, 3))
+        self.rotation_ft_to_world = np.zeros((2, 3, 3))
+        self.anchor_in_world_m = np.zeros((2, 3))
+        self._sole_relative_m = np.zeros((2, 3))
+        self._estimate_m = np.zeros(3)
+        self._imu_id = model.imu_frame_id
+        self._v_relative = np.zeros(model.nv)
+        self._omega_in_world = np.zeros(3)
+        self.com_velocity_relative_m_s = np.zeros(3)
+        self.com_minus_imu_rate_m_s = np.zeros(3)
+        self.initialised = False
+
+    def reset(self) -> None:
+        """Forget the anchors: the next update places the feet as at start-up."""
+        self.initialised = False
+
+    def update(
+        self,
+        joint_positions_rad: np.ndarray,
+        joint_velocities_rad_s: np.ndarray,
+        pelvis_quaternion_wxyz: np.ndarray,
+        pelvis_angular_velocity_rad_s: np.ndarray,
+        contacts: FootContacts,
+    ) -> None:
+        """Kinematics of this cycle; ``contacts`` must already hold this cycle's states.
+
+        ``pelvis_angular_velocity_rad_s`` is in pelvis axes (the IMU's, bias removed).
+        """
+        q, v = self.q, self._v_relative
+        q[0:3] = 0.0
+        # pinocchio's free-flyer quaternion is (x, y, z, w).
+        q[3:6] = pelvis_quaternion_wxyz[1:4]
+        q[6] = pelvis_quaternion_wxyz[0]
+        self.model.index.joints_into_q(joint_positions_rad, q)
+        # The base origin held still (linear velocity 0), rotating at the measured rate.
+        v[0:3] = 0.0
+        v[3:6] = pelvis_angular_velocity_rad_s
+        self.model.index.joints_into_v(joint_velocities_rad_s, v)
+        model, data = self.model.model, self.model.data
+        pin.centerOfMass(model, data, q, v, False)
+        pin.updateFramePlacements(model, data)
+        placements = data.oMf
+        self._relative_rates(placements[self._imu_id].translation)
+        for i in (LEFT, RIGHT):
+            np.copyto(self._sole_relative_m[i], placements[self._sole_ids[i]].translation)
+        if not self.initialised:
+            self._place_on_ground()
+            self.initialised = True
+        else:
+            self._base_from_stance(contacts)
+            for i in (LEFT, RIGHT):
+                if contacts.touched_down[i]:
+                    np.add(
+                        self._sole_relative_m[i],
+                        self.base_position_in_world_m,
+                        out=self.anchor_in_world_m[i],
+                    )
+        self._write_outputs()
+
+    def _relative_rates(self, imu_relative_m: np.ndarray) -> None:
+        """CoM velocity with the base origin held, and the rate of (CoM - IMU) [m/s]."""
+        np.copyto(self.com_velocity_relative_m_s, self.model.data.vcom[0])
+        # The IMU point moves with the pelvis: omega_world x (p_imu - p_base).
+        rotation = self.model.data.oMf[self.model.pelvis_frame_id].rotation
+        np.matmul(rotation, self._v_relative[3:6], out=self._omega_in_world)
+        w = self._omega_in_world
+        r = imu_relative_m
+        rate = self.com_minus_imu_rate_m_s
+        rate[0] = float(self.com_velocity_relative_m_s[0]) - float(w[1] * r[2] - w[2] * r[1])
+        rate[1] = float(self.com_velocity_relative_m_s[1]) - float(w[2] * r[0] - w[0] * r[2])
+        rate[2] = float(self.com_velocity_relative_m_s[2]) - float(w[0] * r[1] - w[1] * r[0])
+
+    def _place_on_ground(self) -> None:
+        """Base such that the soles' midpoint is at the configured xy, lowest sole on ground."""
+        rel = self._sole_relative_m
+        base = self.base_position_in_world_m
+        midpoint = self.config.initial_feet_midpoint_xy_m
+        base[0] = midpoint[0] - 0.5 * float(rel[LEFT, 0] + rel[RIGHT, 0])
+        base[1] = midpoint[1] - 0.5 * float(rel[LEFT, 1] + rel[RIGHT, 1])
+        base[2] = self.config.ground_height_m - min(float(rel[LEFT, 2]), float(rel[RIGHT, 2]))
+        np.add(rel, base, out=self.anchor_in_world_m)
+
+    def _base_from_stance(self, contacts: FootContacts) -> None:
+        """Weighted mean of ``anchor_i - r_i`` over the feet standing since before this cycle.
+
+        Feet that touched down just now have no anchor yet; with none standing, hold the base.
+        """
+        total = 0.0
+        count = 0
+        estimate = self._estimate_m
+        estimate[:] = 0.0
+        for i in (LEFT, RIGHT):
+            if contacts.in_contact[i] and not contacts.touched_down[i]:
+                count += 1
+                total += contacts.support_weight[i]
+        if count == 0:
+            return
+        for i in (LEFT, RIGHT):
+            if contacts.in_contact[i] and not contacts.touched_down[i]:
+                # Equal weights when every standing foot is at the lift-off force.
+                w = contacts.support_weight[i] / total if total > 0.0 else 1.0 / count
+                estimate[0] += w * float(self.anchor_in_world_m[i, 0] - self._sole_relative_m[i, 0])
+                estimate[1] += w * float(self.anchor_in_world_m[i, 1] - self._sole_relative_m[i, 1])
+                estimate[2] += w * float(self.anchor_in_world_m[i, 2] - self._sole_relative_m[i, 2])
+        np.copyto(self.base_position_in_world_m, estimate)
+
+    def _write_outputs(self) -> None:
+        """Every frame position = relative position + base; q gets the base translation."""
+        base = self.base_position_in_world_m
+        placements = self.model.data.oMf
+        self.q[0:3] = base
+        np.add(self._sole_relative_m, base, out=self.sole_in_world_m)
+        for i in (LEFT, RIGHT):
+            placement = placements[self._ft_ids[i]]
+            np.add(placement.translation, base, out=self.ft_in_world_m[i])
+            np.copyto(self.rotation_ft_to_world[i], placement.rotation)
+        np.add(self.model.data.com[0], base, out=self.com_in_world_m)

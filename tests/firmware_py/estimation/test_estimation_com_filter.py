@@ -1,0 +1,131 @@
+"""The CoM Kalman filter on synthetic LIP trajectories with noise."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from firmware_py.estimation.com_filter import (
+    ACCELERATION,
+    POSITION,
+    VELOCITY,
+    ComKalmanFilter,
+    ComStateFilter,
+    constant_acceleration_model,
+)
+from firmware_py.estimation.config import ComFilterConfig, EstimatorConfig
+
+DT = 0.005
+OMEGA = EstimatorConfig().lip_omega_per_s
+
+
+def lip_walk(t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """A walking-like LIP trajectory: forward at 0.2 m/s with a surge, lateral sway.
+
+    Position, velocity, acceleration (n x 3, z constant at 0.65 m) and the CoP (n x 2) that
+    makes it a LIP motion: p = c - c_ddot / omega^2.
+    """
+    f = 1.0 / 1.5  # one gait cycle (two steps) per 1.5 s
+    w = 2 * math.pi * f
+    c = np.stack([0.2 * t + 0.01 * np.sin(2 * w * t), 0.04 * np.sin(w * t), 0.65 + 0 * t], 1)
+    v = np.stack([0.2 + 0.02 * w * np.cos(2 * w * t), 0.04 * w * np.cos(w * t), 0 * t], 1)
+    a = np.stack([-0.04 * w * w * np.sin(2 * w * t), -0.04 * w * w * np.sin(w * t), 0 * t], 1)
+    cop = c[:, :2] - a[:, :2] / OMEGA**2
+    return c, v, a, cop
+
+
+def test_discrete_model_is_the_white_jerk_integral() -> None:
+    """Q = integral of e^(A s) B q B^T e^(A^T s) ds over the step, computed numerically."""
+    dt, q = 0.005, 100.0
+    transition, noise = np.zeros((3, 3)), np.zeros((3, 3))
+    constant_acceleration_model(dt, q, transition, noise)
+    s = np.linspace(0.0, dt, 20001)
+    g = np.stack([s**2 / 2, s, np.ones_like(s)], 1)  # e^(A s) B for the jerk input
+    numeric = np.trapezoid(g[:, :, None] * g[:, None, :], s, axis=0) * q
+    assert np.allclose(noise, numeric, rtol=1e-6, atol=0)
+    assert np.allclose(transition, [[1, dt, dt * dt / 2], [0, 1, dt], [0, 0, 1]])
+
+
+def test_tracks_a_lip_walk_from_noisy_position_and_acceleration() -> None:
+    rng = np.random.default_rng(11)
+    t = np.arange(0, 6.0, DT)
+    c, v, a, _ = lip_walk(t)
+    position_std, acceleration_std = 0.002, 0.3
+    kf = ComKalmanFilter(2, 100.0, (0.01, 0.1, 1.0))
+    estimates = np.zeros((len(t), 3, 2))
+    for k in range(len(t)):
+        z_position = c[k, :2] + rng.normal(0, position_std, 2)
+        z_acceleration = a[k, :2] + rng.normal(0, acceleration_std, 2)
+        if k == 0:
+            kf.reset(z_position)
+        else:
+            kf.predict(DT)
+        kf.update(POSITION, z_position, position_std**2)
+        kf.update(ACCELERATION, z_acceleration, acceleration_std**2)
+        estimates[k] = kf.state
+    settled = slice(200, None)  # after 1 s
+    position_rms = np.sqrt(np.mean((estimates[settled, POSITION] - c[settled, :2]) ** 2))
+    velocity_rms = np.sqrt(np.mean((estimates[settled, VELOCITY] - v[settled, :2]) ** 2))
+    velocity_max = np.max(np.abs(estimates[settled, VELOCITY] - v[settled, :2]))
+    dcm_error = (estimates[settled, POSITION] + estimates[settled, VELOCITY] / OMEGA) - (
+        c[settled, :2] + v[settled, :2] / OMEGA
+    )
+    print(f"position rms {position_rms * 1e3:.2f} mm, velocity rms {velocity_rms:.4f} m/s")
+    assert position_rms < 0.5 * position_std  # better than one measurement
+    assert velocity_rms < 0.01 and velocity_max < 0.03
+    assert np.max(np.abs(dcm_error)) < 0.01
+    # The covariance stays symmetric positive definite.
+    assert np.allclose(kf.covariance, kf.covariance.T)
+    assert np.all(np.linalg.eigvalsh(kf.covariance) > 0)
+
+
+def test_lip_acceleration_measurement_alone_tracks_the_walk() -> None:
+    """No IMU: the kinematic CoM and omega^2 (c - p) with the measured CoP."""
+    rng = np.random.default_rng(5)
+    t = np.arange(0, 6.0, DT)
+    c, v, _, cop = lip_walk(t)
+    config = ComFilterConfig(imu_acceleration_std_m_s2=None, lip_acceleration_std_m_s2=0.5)
+    com = ComStateFilter(config)
+    errors = []
+    for k in range(len(t)):
+        measured = c[k] + rng.normal(0, 0.002, 3)
+        com.update(measured, np.zeros(3), np.zeros(3), cop[k] + rng.normal(0, 0.002, 2), OMEGA, DT)
+        errors.append(com.velocity_m_s[:2] - v[k, :2])
+    velocity_rms = np.sqrt(np.mean(np.square(errors[200:])))
+    assert velocity_rms < 0.015
+
+
+def test_imu_acceleration_is_carried_from_the_pelvis_to_the_com() -> None:
+    """The pelvis swings relative to the CoM (the legs move): the IMU reads the pelvis's
+    acceleration; with the kinematic rate of (CoM - IMU) the filter still gets the CoM's."""
+    t = np.arange(0, 4.0, DT)
+    c, v, a, cop = lip_walk(t)
+    w = 2 * math.pi * 1.5
+    offset_rate = np.stack([0.03 * w * np.cos(w * t), 0 * t, 0.01 * w * np.cos(w * t)], 1)
+    offset_acceleration = np.stack(
+        [-0.03 * w * w * np.sin(w * t), 0 * t, -0.01 * w * w * np.sin(w * t)], 1
+    )
+    imu_acceleration = a - offset_acceleration
+    errors = {}
+    for carried in (True, False):
+        com = ComStateFilter(ComFilterConfig(position_std_m=0.01, imu_acceleration_std_m_s2=0.1))
+        worst = 0.0
+        for k in range(len(t)):
+            rate = offset_rate[k] if carried else np.zeros(3)
+            com.update(c[k], rate, imu_acceleration[k], cop[k], OMEGA, DT)
+            if k > 200:
+                worst = max(worst, float(np.max(np.abs(com.velocity_m_s - v[k]))))
+        errors[carried] = worst
+    print(f"max velocity error carried {errors[True]:.4f}, not carried {errors[False]:.4f} m/s")
+    assert errors[True] < 0.01 < errors[False]
+
+
+@pytest.mark.parametrize("columns", [1, 2])
+def test_a_direct_measurement_pulls_the_state_by_the_kalman_gain(columns: int) -> None:
+    kf = ComKalmanFilter(columns, 100.0, (0.1, 0.1, 0.1))
+    kf.reset(np.zeros(columns))
+    kf.update(POSITION, np.full(columns, 1.0), 0.01)  # prior variance 0.01: halfway
+    assert np.allclose(kf.state[POSITION], 0.5)
+    assert kf.covariance[0, 0] == pytest.approx(0.005)
