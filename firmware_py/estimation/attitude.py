@@ -12,7 +12,8 @@ touches yaw: yaw is the gyro's alone. The correction fades out when the specific
 far from g (impacts, pushes). During a short start-up window the gain is higher, and if the
 robot stands still the gyro's mean becomes the bias of all three axes.
 
-Scalar maths on Python floats (the vectors are 3 and 4 long): nothing survives a call.
+Scalar maths on Python floats (the vectors are 3 and 4 long): nothing survives a call. The
+quaternion helpers are in :mod:`firmware_py.estimation.quaternion`.
 """
 
 from __future__ import annotations
@@ -22,21 +23,7 @@ import math
 import numpy as np
 
 from firmware_py.estimation.config import AttitudeConfig
-
-
-def rotation_from_quaternion_wxyz(q: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """3x3 rotation matrix of the unit quaternion ``q`` (w, x, y, z), written into ``out``."""
-    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
-    out[0, 0] = 1.0 - 2.0 * (y * y + z * z)
-    out[0, 1] = 2.0 * (x * y - z * w)
-    out[0, 2] = 2.0 * (x * z + y * w)
-    out[1, 0] = 2.0 * (x * y + z * w)
-    out[1, 1] = 1.0 - 2.0 * (x * x + z * z)
-    out[1, 2] = 2.0 * (y * z - x * w)
-    out[2, 0] = 2.0 * (x * z - y * w)
-    out[2, 1] = 2.0 * (y * z + x * w)
-    out[2, 2] = 1.0 - 2.0 * (x * x + y * y)
-    return out
+from firmware_py.estimation.quaternion import integrate_quaternion_wxyz, quaternion_from_tilt_wxyz
 
 
 def acceleration_in_world_m_s2(
@@ -67,37 +54,6 @@ def acceleration_in_world_m_s2(
     return out
 
 
-def quaternion_multiply_wxyz(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """Hamilton product ``a * b`` of (w, x, y, z) quaternions into ``out`` (may alias a or b)."""
-    aw, ax, ay, az = float(a[0]), float(a[1]), float(a[2]), float(a[3])
-    bw, bx, by, bz = float(b[0]), float(b[1]), float(b[2]), float(b[3])
-    out[0] = aw * bw - ax * bx - ay * by - az * bz
-    out[1] = aw * bx + ax * bw + ay * bz - az * by
-    out[2] = aw * by - ax * bz + ay * bw + az * bx
-    out[3] = aw * bz + ax * by - ay * bx + az * bw
-    return out
-
-
-def quaternion_from_tilt_wxyz(
-    specific_force_m_s2: np.ndarray, yaw_rad: float, out: np.ndarray
-) -> np.ndarray:
-    """Orientation with the roll and pitch a resting accelerometer reads, and ``yaw_rad``.
-
-    Roll = atan2(f_y, f_z), pitch = atan2(-f_x, hypot(f_y, f_z)); q = Rz(yaw) Ry(pitch) Rx(roll).
-    """
-    fx, fy, fz = (float(v) for v in specific_force_m_s2)
-    roll = math.atan2(fy, fz)
-    pitch = math.atan2(-fx, math.hypot(fy, fz))
-    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
-    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
-    cy, sy = math.cos(0.5 * yaw_rad), math.sin(0.5 * yaw_rad)
-    out[0] = cy * cp * cr + sy * sp * sr
-    out[1] = cy * cp * sr - sy * sp * cr
-    out[2] = cy * sp * cr + sy * cp * sr
-    out[3] = sy * cp * cr - cy * sp * sr
-    return out
-
-
 def tilt_error(q: np.ndarray, specific_force_m_s2: np.ndarray) -> tuple[float, float, float, float]:
     """``(e_x, e_y, e_z, |f|)``: measured-up x believed-up, in IMU axes, and the force norm.
 
@@ -114,25 +70,6 @@ def tilt_error(q: np.ndarray, specific_force_m_s2: np.ndarray) -> tuple[float, f
         return 0.0, 0.0, 0.0, 0.0
     fx, fy, fz = fx / norm, fy / norm, fz / norm
     return fy * uz - fz * uy, fz * ux - fx * uz, fx * uy - fy * ux, norm
-
-
-def integrate_quaternion_wxyz(
-    q: np.ndarray, wx: float, wy: float, wz: float, dt_s: float
-) -> np.ndarray:
-    """``q <- q * exp(omega dt / 2)`` in place (body rate [rad/s], exact for constant rate)."""
-    angle = math.sqrt(wx * wx + wy * wy + wz * wz) * dt_s
-    half = 0.5 * angle
-    # sin(half) / |omega|, with its limit dt / 2 for a vanishing rate.
-    scale = math.sin(half) / angle * dt_s if angle > 1e-12 else 0.5 * dt_s
-    dw, dx, dy, dz = math.cos(half), wx * scale, wy * scale, wz * scale
-    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
-    nw = w * dw - x * dx - y * dy - z * dz
-    nx = w * dx + x * dw + y * dz - z * dy
-    ny = w * dy - x * dz + y * dw + z * dx
-    nz = w * dz + x * dy - y * dx + z * dw
-    norm = math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
-    q[0], q[1], q[2], q[3] = nw / norm, nx / norm, ny / norm, nz / norm
-    return q
 
 
 class AttitudeFilter:

@@ -26,11 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from firmware_py.errors import FirmwareError
-from firmware_py.estimation.attitude import (
-    AttitudeFilter,
-    acceleration_in_world_m_s2,
-    quaternion_multiply_wxyz,
-)
+from firmware_py.estimation.attitude import AttitudeFilter, acceleration_in_world_m_s2
 from firmware_py.estimation.com_filter import ComStateFilter
 from firmware_py.estimation.config import EstimatorConfig
 from firmware_py.estimation.contact import LEFT, RIGHT, SIDES, FootContacts
@@ -43,6 +39,7 @@ from firmware_py.estimation.cop import (
 )
 from firmware_py.estimation.odometry import LegOdometry
 from firmware_py.estimation.push import PushDetector, dcm_error_m, unexplained_dcm_rate_m_s
+from firmware_py.estimation.quaternion import quaternion_multiply_wxyz
 from firmware_py.model import RobotModel
 from firmware_py.runtime.state import EstimateState, ForceTorqueState, RobotState
 from protocol.robot import RobotDescription

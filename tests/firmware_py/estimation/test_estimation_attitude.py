@@ -8,15 +8,14 @@ import math
 import numpy as np
 import pytest
 
-from firmware_py.estimation.attitude import (
-    AttitudeFilter,
-    acceleration_in_world_m_s2,
+from firmware_py.estimation.attitude import AttitudeFilter, acceleration_in_world_m_s2
+from firmware_py.estimation.config import AttitudeConfig
+from firmware_py.estimation.quaternion import (
     integrate_quaternion_wxyz,
     quaternion_from_tilt_wxyz,
     quaternion_multiply_wxyz,
     rotation_from_quaternion_wxyz,
 )
-from firmware_py.estimation.config import AttitudeConfig
 
 G = 9.81
 DT = 0.005
@@ -166,3 +165,39 @@ def test_initialises_from_the_imu_or_waits_for_gravity() -> None:
     assert from_accel.initialised
     assert tilt_deg(from_accel.quaternion_wxyz, truth) < 1e-6
     assert abs(yaw_deg(from_accel.quaternion_wxyz)) < 1e-6
+
+
+def test_no_gyro_calibration_if_the_robot_moves_during_startup() -> None:
+    attitude = AttitudeFilter(AttitudeConfig(startup_s=0.5, still_gyro_rad_s=0.05), G)
+    truth = np.array([1.0, 0, 0, 0])
+    attitude.reset(truth)
+    for k in range(int(1.0 / DT)):
+        gyro = np.array([0.0, 0.0, 0.2 if k == 10 else 0.01])  # one real turn among the bias
+        attitude.update(gyro, static_reading(truth), truth, DT)
+    assert attitude.gyro_bias_rad_s[2] == 0.0  # not observable by tilt, and not calibrated
+
+
+def test_learned_bias_is_clamped() -> None:
+    config = AttitudeConfig(startup_s=0.0, bias_gain_per_s2=2.0, max_bias_rad_s=0.02)
+    attitude = AttitudeFilter(config, G)
+    truth = np.array([1.0, 0, 0, 0])
+    attitude.reset(truth)
+    for _ in range(int(10.0 / DT)):
+        attitude.update(np.array([0.1, 0.0, 0.0]), static_reading(truth), truth, DT)
+    assert attitude.gyro_bias_rad_s[0] == pytest.approx(0.02)
+
+
+def test_no_tilt_correction_when_the_specific_force_is_not_gravity() -> None:
+    """An impact doubles the specific force (and tilts it): outside the norm gate it is
+    ignored; at g it corrects."""
+    config = AttitudeConfig(startup_s=0.0, accel_gate_m_s2=2.0)
+    truth = np.array([1.0, 0, 0, 0])
+    results = []
+    for scale in (2.0, 1.0):
+        attitude = AttitudeFilter(config, G)
+        attitude.reset(quaternion((1, 0, 0), math.radians(5)))
+        for _ in range(int(0.5 / DT)):
+            attitude.update(np.zeros(3), scale * static_reading(truth), truth, DT)
+        results.append(tilt_deg(attitude.quaternion_wxyz, truth))
+    assert results[0] == pytest.approx(5.0, abs=1e-9)
+    assert results[1] < 5.0 * math.exp(-0.5 * 0.5) * 1.01

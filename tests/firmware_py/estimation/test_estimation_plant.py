@@ -58,6 +58,7 @@ class Errors:
     cop_foot_m: float = 0.0
     orientation_deg: float = 0.0
     dcm_m: float = 0.0
+    base_velocity_m_s: float = 0.0
     update_ns: list[int] = field(default_factory=list)
 
     def record(self, plant: Plant, estimator: StateEstimator, state: RobotState) -> None:
@@ -80,6 +81,9 @@ class Errors:
         _, quaternion_xyzw = plant.base_pose()
         angle = rotation_angle_deg(estimator.odometry.q[3:7], quaternion_xyzw)
         self.orientation_deg = max(self.orientation_deg, angle)
+        base_velocity, _ = plant.base_twist()
+        error = float(np.linalg.norm(estimator.base_velocity_in_world_m_s - base_velocity))
+        self.base_velocity_m_s = max(self.base_velocity_m_s, error)
         dcm = com[:2] + velocity[:2] / estimator.omega_per_s
         self.dcm_m = max(self.dcm_m, float(np.linalg.norm(e.dcm_in_world_m - dcm)))
 
@@ -89,7 +93,8 @@ class Errors:
             f"{title}: max errors CoM {self.com_m * 1e3:.2f} mm, CoM velocity "
             f"{self.com_velocity_m_s:.4f} m/s, CoP {self.cop_m * 1e3:.2f} mm (per foot "
             f"{self.cop_foot_m * 1e3:.2f} mm), orientation {self.orientation_deg:.3f} deg, DCM "
-            f"{self.dcm_m * 1e3:.2f} mm; update median {np.median(times):.0f} us, "
+            f"{self.dcm_m * 1e3:.2f} mm, pelvis velocity {self.base_velocity_m_s:.4f} m/s; "
+            f"update median {np.median(times):.0f} us, "
             f"p99 {np.percentile(times, 99):.0f} us"
         )
 
@@ -142,6 +147,7 @@ def test_standing_five_seconds_matches_the_truth_and_detects_no_push(
     assert errors.orientation_deg < 1.0
     if noise is not None:
         assert errors.orientation_deg < bias_tilt_deg(noise) + 0.25
+    assert errors.base_velocity_m_s < 0.05
     assert state.estimate.push_count == 0 and not state.estimate.replan_requested
     assert estimator.contacts.in_contact == [True, True]
     # Well below the thresholds, not just under them.
