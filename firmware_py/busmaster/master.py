@@ -1,0 +1,182 @@
+"""The bus master: every RS-485 chain of the robot, one Transport each.
+
+:class:`DxlBusMaster` implements the runtime's ``BusMaster`` stage
+(:mod:`firmware_py.runtime.interfaces`) over the chains of a robot description:
+
+* :meth:`DxlBusMaster.start` — start-up of every chain (:mod:`firmware_py.busmaster.startup`);
+  raises :class:`~firmware_py.busmaster.errors.StartupError` listing every problem on every
+  chain, else builds the per-chain cycle (:class:`~firmware_py.busmaster.chain.ChainMaster`)
+  with timeouts from the wire-time model at the rate and return delays read back;
+* :meth:`DxlBusMaster.read` — every chain's Sync Read request goes out first, then the
+  replies are collected chain by chain (the chains' waits overlap);
+* :meth:`DxlBusMaster.write` — the command by its mode (never anything when read-only);
+* :meth:`DxlBusMaster.shutdown` — after the loop: Torque Enable 0 to every motor again, this
+  time one by one with their status replies, so the report says which ones confirmed it.
+
+The clock is the runtime's (``now_ns``): round trips are wall time on the robot and sim time
+(0 within a lockstep cycle) in the emulator.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from firmware_py.bus import BusError, ReplyTiming
+from firmware_py.busmaster.chain import ChainMaster
+from firmware_py.busmaster.config import BusMasterConfig
+from firmware_py.busmaster.errors import BusMasterConfigError, BusMasterError, StartupError
+from firmware_py.busmaster.layout import ChainLayout, chain_layouts
+from firmware_py.busmaster.startup import ChainStart, start_chain, startup_client
+from firmware_py.runtime.state import ChainStatus, JointCommand, JointState
+from protocol.robot import RobotDescription
+from protocol.transport import Transport
+
+
+@dataclass(frozen=True)
+class StartupReport:
+    """What start-up found, per chain: rate [bit/s], return delay [s], timeout [s], lines."""
+
+    chains: tuple[str, ...]
+    baud_bps: tuple[int, ...]
+    return_delay_s: tuple[float, ...]
+    read_timeout_s: tuple[float, ...]
+    lines: tuple[str, ...]
+
+
+class DxlBusMaster:
+    """The robot's chains (see the module docstring); ``transports`` in description order."""
+
+    def __init__(
+        self,
+        description: RobotDescription,
+        transports: Sequence[Transport],
+        now_ns: Callable[[], int],
+        config: BusMasterConfig | None = None,
+        *,
+        read_only: bool = False,
+    ) -> None:
+        self.config = config if config is not None else BusMasterConfig()
+        self.layouts: tuple[ChainLayout, ...] = chain_layouts(description, self.config)
+        if len(transports) != len(self.layouts):
+            names = ", ".join(layout.name for layout in self.layouts)
+            raise BusMasterConfigError(
+                f"{len(transports)} transport(s) for {len(self.layouts)} chains ({names}): "
+                "give one port per chain, in the description's chain order"
+            )
+        self.transports = tuple(transports)
+        self.read_only = read_only
+        self._now_ns = now_ns
+        self.chains: tuple[ChainMaster, ...] = ()
+        self.joint_count = len(description.actuated_joints)
+        self.temperature_degc = np.zeros(self.joint_count)
+
+    @property
+    def started(self) -> bool:
+        return bool(self.chains)
+
+    def start(self) -> StartupReport:
+        """Start-up of every chain; StartupError with every problem, or the report."""
+        problems, facts = [], []
+        for layout, transport in zip(self.layouts, self.transports, strict=True):
+            client = startup_client(transport, self.config)
+            fact, found = start_chain(layout, client, self.config, read_only=self.read_only)
+            facts.append(fact)
+            problems += found
+        if problems:
+            raise StartupError(tuple(problems))
+        chains = []
+        for layout, transport, fact in zip(self.layouts, self.transports, facts, strict=True):
+            baud = self.config.baud_bps or fact.baud_bps
+            if baud is None:
+                raise BusMasterError(f"chain {layout.name}: no baud rate known")
+            timing = ReplyTiming(
+                return_delay_s=fact.return_delay_s,
+                turnaround_s=self.config.turnaround_s,
+                margin_s=self.config.reply_margin_s,
+            )
+            chains.append(ChainMaster(layout, transport, timing, baud, self._now_ns))
+            for motor in layout.motors:
+                self.temperature_degc[motor.joint_index] = fact.temperature_degc[motor.dxl_id]
+        self.chains = tuple(chains)
+        return StartupReport(
+            chains=tuple(layout.name for layout in self.layouts),
+            baud_bps=tuple(c.baud_bps for c in self.chains),
+            return_delay_s=tuple(f.return_delay_s for f in facts),
+            read_timeout_s=tuple(c.read_timeout_s for c in self.chains),
+            lines=tuple(self._lines(facts)),
+        )
+
+    def _lines(self, facts: list[ChainStart]) -> list[str]:
+        lines = []
+        for layout, chain, fact in zip(self.layouts, self.chains, facts, strict=True):
+            retried = f", {fact.retries} exchange(s) retried" if fact.retries else ""
+            lines.append(
+                f"chain {layout.name}: {len(layout.motors)} motors at {chain.baud_bps} bit/s, "
+                f"return delay {fact.return_delay_s * 1e6:.0f} us, Sync Read {layout.block.address}"
+                f"+{layout.block.length}, timeout {chain.read_timeout_s * 1e3:.2f} ms{retried}"
+            )
+            lines += fact.lines
+        return lines
+
+    # --- the cycle ----------------------------------------------------------------------
+    def read(self, joints: JointState, chains: ChainStatus, cycle: int) -> None:
+        """Sync Read every chain into ``joints`` and ``chains`` (see the module docstring)."""
+        for chain in self.chains:
+            chain.send_request()
+        for k, chain in enumerate(self.chains):
+            chain.receive(joints)
+            chains.round_trip_ns[k] = chain.round_trip_ns
+            if chain.errors:
+                chains.errors[k] += chain.errors
+            if chain.timeouts:
+                chains.timeouts[k] += chain.timeouts
+            if chain.alerts:
+                chains.alerts[k] += chain.alerts
+
+    def write(self, command: JointCommand, cycle: int) -> None:
+        """Send ``command`` to every chain by its mode; nothing at all when read-only."""
+        if self.read_only:
+            return
+        goal, mode = command.goal_current_a, command.mode
+        for chain in self.chains:
+            chain.write(goal, mode)
+
+    # --- after the loop -----------------------------------------------------------------
+    def shutdown(self) -> tuple[str, ...]:
+        """Torque off motor by motor, each confirmed by its status; the motors that did not.
+
+        Nothing is sent when read-only or before start-up. Returns one line per motor that did
+        not confirm (empty: every motor's torque is off).
+        """
+        if self.read_only or not self.started:
+            return ()
+        failed = []
+        for layout, transport in zip(self.layouts, self.transports, strict=True):
+            client = startup_client(transport, self.config)
+            for motor in layout.motors:
+                client.set_model(motor.dxl_id, motor.model)
+                try:
+                    client.torque(motor.dxl_id, False)
+                except BusError as exc:
+                    failed.append(f"chain {layout.name}: ID {motor.dxl_id} ({motor.joint}): {exc}")
+        for chain in self.chains:
+            chain.torque_on = False
+        return tuple(failed)
+
+    # --- figures ------------------------------------------------------------------------
+    def motor_counts(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(errors, timeouts)`` per joint in Strider's order since start (new arrays)."""
+        errors = np.zeros(self.joint_count, dtype=np.int64)
+        timeouts = np.zeros(self.joint_count, dtype=np.int64)
+        for chain in self.chains:
+            errors[chain.joint_indices] = chain.motor_errors
+            timeouts[chain.joint_indices] = chain.motor_timeouts
+        return errors, timeouts
+
+    @property
+    def torque_on(self) -> bool:
+        """True while any chain has torque enabled."""
+        return any(chain.torque_on for chain in self.chains)
