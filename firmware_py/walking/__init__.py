@@ -1,0 +1,1 @@
+"""Whole-body walking on fixed footholds (paper section III)."""

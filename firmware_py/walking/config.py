@@ -1,0 +1,204 @@
+"""Configuration of the whole-body walking controller (frozen dataclasses, SI defaults).
+
+Defaults are reference/robot.md's parameter set: 45 kg, CoM at z_c = 0.65 m above the soles,
+11 steps of 0.15 m, 0.16 m wide, single / double support 0.60 / 0.15 s, single support re-timed
+within [0.35, 1.0] s, a 0.20 x 0.11 m foot with a +-0.09 x +-0.045 m CoP box, the step-timing
+update every 100 ms and the CoP and joint loops at 200 Hz.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from firmware_py.errors import FirmwareError
+from firmware_py.lip.params import GaitParams, LipParams
+from firmware_py.lipsim.config import SolverName, Timing, WalkConfig
+
+
+@dataclass(frozen=True, slots=True)
+class JointGains:
+    """PD gains of the joints driven by one motor model.
+
+    Attributes:
+        model: DYNAMIXEL model name.
+        kp_nm_per_rad: stiffness [N m/rad].
+        kd_nms_per_rad: damping [N m s/rad].
+    """
+
+    model: str
+    kp_nm_per_rad: float
+    kd_nms_per_rad: float
+
+
+@dataclass(frozen=True, slots=True)
+class JointLoopConfig:
+    """The joint loop (:mod:`~firmware_py.walking.joint`).
+
+    The defaults are sized on the reflected inertia ``N^2 J_rotor`` of each model (robot.md;
+    the description assumes 0.76 / 0.40 / 0.046 / 0.021 kg m^2): about 35-50 rad/s natural
+    frequency, damping ratio about 0.8-1, and ``kd dt / J`` below 0.7 so the 5 ms
+    zero-order-hold loop keeps its margin.
+
+    Attributes:
+        gains: one entry per motor model in the robot.
+        current_limit_scale: fraction of the default Torque Limit register the goal current
+            may reach [-].
+    """
+
+    gains: tuple[JointGains, ...] = (
+        JointGains("H54-200-S500-R", 1000.0, 40.0),
+        JointGains("H54-100-S500-R", 600.0, 24.0),
+        JointGains("H42-20-S300-R", 60.0, 1.5),
+        JointGains("M42-10-S260-R", 20.0, 0.5),
+    )
+    current_limit_scale: float = 2.0
+
+    def gains_for(self, model: str) -> JointGains:
+        """The gains of motor ``model`` (:class:`FirmwareError` if it has none)."""
+        for entry in self.gains:
+            if entry.model == model:
+                return entry
+        raise FirmwareError(f"JointLoopConfig.gains: no gains for motor model {model!r}")
+
+
+@dataclass(frozen=True, slots=True)
+class SwingConfig:
+    """The swing foot (:mod:`~firmware_py.walking.swing`).
+
+    Attributes:
+        height_m: apex of the sole above the higher of lift-off and touchdown [m]; 0.05-0.08
+            clears the 0.05 m bricks' edges with margin.
+        press_m: after the planned touchdown, while contact is not yet confirmed, the target
+            sinks below the brick top at ``press_speed_m_s`` down to this depth [m].
+        press_speed_m_s: that sinking speed [m/s].
+        measured_pelvis_phase: the swing leg's IK moves from the reference pelvis pose to the
+            measured one over this first part of the swing path [-], so the sole lands on its
+            brick whatever the trunk's tilt, without a jump at lift-off.
+        junction_fraction: where in the remaining time the two cubic pieces of the time law
+            meet [-]: short first piece that blends the acceleration, then the long one.
+    """
+
+    height_m: float = 0.06
+    press_m: float = 0.02
+    press_speed_m_s: float = 0.2
+    junction_fraction: float = 0.2
+    measured_pelvis_phase: float = 0.4
+
+
+@dataclass(frozen=True, slots=True)
+class TouchdownConfig:
+    """How single support ends (:mod:`~firmware_py.walking.schedule`).
+
+    Attributes:
+        contact_force_n: F/T normal force above which a foot is in contact [N].
+        early_window_s: a contact this long before the planned touchdown ends the step at
+            once (an early touchdown) [s].
+        confirm_timeout_s: how long after the planned touchdown the step waits for contact
+            before switching anyway [s].
+        min_swing_time_s: the fastest full swing the leg can make; the solver's lower bound on
+            the remaining time is floored at this times the swing path still to go [s].
+    """
+
+    contact_force_n: float = 60.0
+    early_window_s: float = 0.03
+    confirm_timeout_s: float = 0.06
+    min_swing_time_s: float = 0.3
+
+
+@dataclass(frozen=True, slots=True)
+class ComConfig:
+    """The CoP loop and the CoM integrator (:mod:`~firmware_py.walking.com`).
+
+    Attributes:
+        cop_gain: ``k_cop`` of ``com_acc = omega^2 (com - cop_des) + k_cop (cop_meas -
+            cop_des)`` [1/s^2]: a measured CoP ahead of the desired one accelerates the CoM
+            reference forward, which moves the real CoP back.
+        cop_error_limit_m: the CoP error fed back is clamped to this per axis [m].
+        anchor_time_s: time constant with which the integrated CoM reference is pulled to the
+            measured CoM [s] (keeps the reference from drifting off the real robot).
+        anchor_velocity_time_s: the same for the CoM velocity [s].
+        cop_correction_limit_m: the most the feed-forward's CoP is pulled back into the
+            support per axis and cycle, through the CoM acceleration [m].
+        pelvis_iterations: CoM-to-pelvis fixed-point iterations per cycle (each one a model
+            CoM evaluation) [-].
+    """
+
+    cop_gain: float = 0.0
+    cop_error_limit_m: float = 0.05
+    anchor_time_s: float = 0.1
+    anchor_velocity_time_s: float = 0.1
+    cop_correction_limit_m: float = 0.05
+    pelvis_iterations: int = 1
+
+
+@dataclass(frozen=True, slots=True)
+class AnkleConfig:
+    """Ankle-torque CoP control with F/T feedback (:mod:`~firmware_py.walking.dynamics`).
+
+    Attributes:
+        cop_gain: fraction of the foot's CoP error (desired - measured, from its F/T) turned
+            into extra ankle torque ``gain * f_z * error`` [-].
+        cop_error_limit_m: per-axis clamp of that error [m].
+        min_force_n: below this desired normal force the foot gets no CoP feedback [N].
+    """
+
+    cop_gain: float = 0.0
+    cop_error_limit_m: float = 0.04
+    min_force_n: float = 80.0
+
+
+@dataclass(frozen=True, slots=True)
+class WalkingConfig:
+    """The whole walking controller.
+
+    Attributes:
+        lip, gait: the pendulum and the footstep plan (robot.md defaults).
+        timing: fixed (eq. 5 at the nominal timing, the baseline) or optimized (eq. 7 every
+            ``update_period_s`` and on a detected push).
+        solver: the eq. 7 solver of the optimized planner.
+        control_period_s: the CoP and joint loop period [s].
+        update_period_s: the step-timing update period [s].
+        weights: eq. 7's ``(a1, a2)`` [1/m^2].
+        dcm_tolerance_m: eq. 7's ``(Delta x, Delta y)`` [m]; None: the lipsim default.
+        settle_s: double-support settle at rest before the walk starts [s].
+        joint_acceleration_limit_rad_s2: clip of those accelerations [rad/s^2].
+        acceleration_filter_s: time constant of the low-pass on the reference joint
+            accelerations (differences of the IK references) fed to the inverse dynamics [s].
+        swing, touchdown, com, ankle, joints: the parts.
+    """
+
+    lip: LipParams = field(default_factory=LipParams)
+    gait: GaitParams = field(default_factory=GaitParams)
+    timing: Timing = Timing.OPTIMIZED
+    solver: SolverName = SolverName.ANALYTIC
+    control_period_s: float = 0.005
+    update_period_s: float = 0.1
+    weights: tuple[float, float] = (1.0, 1.0)
+    dcm_tolerance_m: tuple[float, float] | None = None
+    settle_s: float = 0.5
+    acceleration_filter_s: float = 0.01
+    joint_acceleration_limit_rad_s2: float = 300.0
+    swing: SwingConfig = field(default_factory=SwingConfig)
+    touchdown: TouchdownConfig = field(default_factory=TouchdownConfig)
+    com: ComConfig = field(default_factory=ComConfig)
+    ankle: AnkleConfig = field(default_factory=AnkleConfig)
+    joints: JointLoopConfig = field(default_factory=JointLoopConfig)
+
+    @property
+    def omega(self) -> float:
+        """LIP natural frequency [1/s]."""
+        return self.lip.omega
+
+    def lip_walk_config(self) -> WalkConfig:
+        """The LIP walker's configuration with the same gait, timing and loop rates (the
+        planner reuses :mod:`firmware_py.lipsim.controller` through it)."""
+        return WalkConfig(
+            lip=self.lip,
+            gait=self.gait,
+            timing=self.timing,
+            solver=self.solver,
+            control_period_s=self.control_period_s,
+            update_period_s=self.update_period_s,
+            weights=self.weights,
+            dcm_tolerance_m=self.dcm_tolerance_m,
+        )

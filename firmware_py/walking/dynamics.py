@@ -1,0 +1,215 @@
+"""Dynamics feed-forward (paper eq. 8) and ankle-torque CoP control with F/T feedback.
+
+Feed-forward, at the measured configuration (joint angles, pelvis attitude from the IMU):
+
+1. inverse dynamics of the whole floating-base body, ``tau = RNEA(q, v, a)``, with the
+   reference accelerations: the pelvis moving with the CoM reference acceleration, no pelvis
+   rotation, the joints' reference accelerations (stance leg, swing leg, arms), so the swing
+   leg's and the upper body's inertia and gravity are in it;
+2. the contact wrench(es) that supply the floating base's six rows,
+   ``sum_i J_i[:, base]^T F_i = tau[base]`` (``J_i`` the sole frame's Jacobian, world-aligned,
+   ``F_i`` the ground's wrench on the foot at the sole centre): one foot in single support,
+   two in double support, split by the wrench's centre of pressure along the line between the
+   soles (its share of the distance), each foot's CoP offset by the same amount and kept in its
+   sole, the yaw moment shared like the force;
+3. the joint torques ``tau[joints] - sum_i J_i[:, joints]^T F_i`` (eq. 8, ``tau = J^T F``).
+
+Ankle CoP control (paper III.B): each loaded foot's CoP measured from its ankle F/T is driven to
+the foot's share of the desired CoP by an extra ankle torque ``k f_z e`` (pitch) and
+``-k f_z e`` (roll), ``e`` the CoP error in sole axes: a positive ankle pitch torque presses
+the toe down and moves the CoP forward, a positive roll torque moves it to -y.
+
+Sides are indexed 0 = right, 1 = left throughout.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from firmware_py.model import RobotModel
+from firmware_py.walking.config import AnkleConfig
+
+LOCAL_WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+SIDES = ("right", "left")
+
+
+class DynamicsFeedforward:
+    """Preallocated feed-forward of one robot (see the module docstring)."""
+
+    def __init__(self, model: RobotModel, ankle: AnkleConfig,
+                 foot_half_extent_m: tuple[float, float]) -> None:
+        self.model = model
+        self.ankle = ankle
+        self.foot_half_extent_m = foot_half_extent_m
+        nv = model.nv
+        self.q = model.neutral_configuration()
+        self.v = np.zeros(nv)
+        self.a = np.zeros(nv)
+        self.tau = np.zeros(nv)
+        self.jacobians = np.zeros((2, 6, nv))
+        self.sole_position = np.zeros((2, 3))
+        self.sole_rotation = np.zeros((2, 3, 3))
+        self.wrench = np.zeros((2, 6))  # ground on foot at the sole centre, world axes
+        self.cop_target_in_world = np.zeros((2, 2))  # each foot's share of the CoP
+        self.force_share = np.zeros(2)
+        self.cop_dynamics_in_world = np.zeros(2)  # CoP of the total contact wrench
+        self._sole_ids = [model.sole_frame_id[s] for s in SIDES]
+        d = model.description
+        legs = {leg.side: leg for leg in d.legs}
+        names = d.joint_names
+        self.ankle_pitch_index = [names.index(legs[s].joints[4]) for s in SIDES]
+        self.ankle_roll_index = [names.index(legs[s].joints[5]) for s in SIDES]
+        self._v_index = model.index.v_index
+        self._rotation = np.zeros((3, 3))
+        self._vec = np.zeros(3)
+        self._jt_f = np.zeros(nv)
+        self._total = np.zeros(6)
+        self._joint_scratch = np.zeros(len(names))
+
+    def set_state(
+        self,
+        pelvis_position_in_world_m: np.ndarray,
+        joint_position_rad: np.ndarray,
+        joint_velocity_rad_s: np.ndarray,
+        quaternion_pelvis_to_world_xyzw: np.ndarray,
+        angular_velocity_in_world_rad_s: np.ndarray,
+        linear_velocity_in_world_m_s: np.ndarray,
+    ) -> None:
+        """The measured configuration. The pelvis position does not change the dynamics
+        (uniform gravity); it places the soles and CoPs in world."""
+        q, v = self.q, self.v
+        q[0:3] = pelvis_position_in_world_m
+        q[3:7] = quaternion_pelvis_to_world_xyzw
+        self.model.index.joints_into_q(joint_position_rad, q)
+        self.model.index.joints_into_v(joint_velocity_rad_s, v)
+        rotation = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
+        np.copyto(self._rotation, rotation)
+        np.matmul(linear_velocity_in_world_m_s, self._rotation, out=v[0:3])
+        np.matmul(angular_velocity_in_world_rad_s, self._rotation, out=v[3:6])
+
+    def compute(
+        self,
+        base_acceleration_in_world_m_s2: np.ndarray,
+        joint_acceleration_rad_s2: np.ndarray,
+        support: int,
+        tau_out_nm: np.ndarray,
+    ) -> np.ndarray:
+        """Joint feed-forward torques [N m] (Strider order) into ``tau_out_nm``.
+
+        ``support``: 0 right foot only, 1 left foot only, 2 both feet.
+        """
+        model, data, q = self.model.model, self.model.data, self.q
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        for i, frame in enumerate(self._sole_ids):
+            self.jacobians[i] = pin.getFrameJacobian(model, data, frame, LOCAL_WORLD_ALIGNED)
+            placement = data.oMf[frame]
+            self.sole_position[i] = placement.translation
+            self.sole_rotation[i] = placement.rotation
+        a = self.a
+        a.fill(0.0)
+        np.matmul(base_acceleration_in_world_m_s2, self._rotation, out=a[0:3])
+        a[self._v_index] = joint_acceleration_rad_s2
+        np.copyto(self.tau, pin.rnea(model, data, q, self.v, a))
+        # The whole base wrench as if carried by one sole: the stance foot, or the right foot
+        # in double support before the split.
+        stance = 1 if support == 1 else 0
+        np.copyto(self.wrench[stance],
+                  np.linalg.solve(self.jacobians[stance][:, 0:6].T, self.tau[0:6]))
+        other = 1 - stance
+        self.wrench[other].fill(0.0)
+        self.force_share[stance], self.force_share[other] = 1.0, 0.0
+        self._cop_of(stance, self.wrench[stance], self.cop_dynamics_in_world)
+        if support == 2:
+            self._split(stance, other)
+        else:
+            self.cop_target_in_world[stance] = self.cop_dynamics_in_world
+            self.cop_target_in_world[other] = self.sole_position[other, 0:2]
+        np.matmul(self.wrench[0], self.jacobians[0], out=self._jt_f)
+        np.subtract(self.tau, self._jt_f, out=self.tau)
+        np.matmul(self.wrench[1], self.jacobians[1], out=self._jt_f)
+        np.subtract(self.tau, self._jt_f, out=self.tau)
+        self.model.index.joints_from_v(self.tau, tau_out_nm)
+        return tau_out_nm
+
+    def _cop_of(self, side: int, wrench: np.ndarray, out: np.ndarray) -> None:
+        """CoP [m] on the sole plane of a wrench at sole ``side`` (the sole centre if unloaded)."""
+        p = self.sole_position[side]
+        fz = wrench[2]
+        if fz > 1e-6:
+            out[0] = p[0] - wrench[4] / fz
+            out[1] = p[1] + wrench[3] / fz
+        else:
+            out[0], out[1] = p[0], p[1]
+
+    def _split(self, first: int, second: int) -> None:
+        """Share the total wrench (now all on ``first``) between both feet by its CoP."""
+        total = self._total
+        np.copyto(total, self.wrench[first])
+        pa, pb = self.sole_position[first], self.sole_position[second]
+        u = self.cop_dynamics_in_world
+        share_b = cop_distance_share(u, pa, pb)
+        ex, ey = pb[0] - pa[0], pb[1] - pa[1]
+        self.force_share[first], self.force_share[second] = 1.0 - share_b, share_b
+        off_x = u[0] - (pa[0] + share_b * ex)
+        off_y = u[1] - (pa[1] + share_b * ey)
+        hx, hy = self.foot_half_extent_m
+        f = total[0:3]
+        yaw_total = total[5]
+        yaw_feet = 0.0
+        for side in (first, second):
+            share = self.force_share[side]
+            p = self.sole_position[side]
+            dx, dy = min(max(off_x, -hx), hx), min(max(off_y, -hy), hy)
+            self.cop_target_in_world[side, 0] = p[0] + dx
+            self.cop_target_in_world[side, 1] = p[1] + dy
+            w = self.wrench[side]
+            w[0:3] = share * f
+            w[3] = dy * w[2]
+            w[4] = -dx * w[2]
+            w[5] = dx * w[1] - dy * w[0]
+            # Yaw moment of this foot's force about the first sole (where ``total`` is).
+            rx, ry = p[0] - pa[0], p[1] - pa[1]
+            yaw_feet += w[5] + rx * w[1] - ry * w[0]
+        residual = yaw_total - yaw_feet
+        for side in (first, second):
+            self.wrench[side, 5] += self.force_share[side] * residual
+
+    def ankle_cop_feedback(
+        self,
+        cop_measured_in_world: np.ndarray,
+        foot_loaded: np.ndarray,
+        tau_inout_nm: np.ndarray,
+    ) -> None:
+        """Add the ankle torques that move each loaded foot's measured CoP (rows: right, left;
+        world x, y [m]) to its target (see the module docstring) to ``tau_inout_nm``."""
+        k, limit = self.ankle.cop_gain, self.ankle.cop_error_limit_m
+        if k == 0.0:
+            return
+        for side in (0, 1):
+            fz = self.wrench[side, 2]
+            if fz < self.ankle.min_force_n or not foot_loaded[side]:
+                continue
+            ex = self.cop_target_in_world[side, 0] - cop_measured_in_world[side, 0]
+            ey = self.cop_target_in_world[side, 1] - cop_measured_in_world[side, 1]
+            r = self.sole_rotation[side]
+            # The error in sole axes (the sole is close to level).
+            sx = r[0, 0] * ex + r[1, 0] * ey
+            sy = r[0, 1] * ex + r[1, 1] * ey
+            sx = min(max(sx, -limit), limit)
+            sy = min(max(sy, -limit), limit)
+            tau_inout_nm[self.ankle_pitch_index[side]] += k * fz * sx
+            tau_inout_nm[self.ankle_roll_index[side]] -= k * fz * sy
+
+
+def cop_distance_share(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+    """Fraction in [0, 1] of the way from ``a`` to ``b`` (x, y) at which ``point`` projects."""
+    ex, ey = b[0] - a[0], b[1] - a[1]
+    length2 = ex * ex + ey * ey
+    if length2 <= 0.0:
+        return 0.5
+    share = ((point[0] - a[0]) * ex + (point[1] - a[1]) * ey) / length2
+    return min(max(share, 0.0), 1.0) if math.isfinite(share) else 0.5

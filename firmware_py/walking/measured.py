@@ -1,0 +1,54 @@
+"""What the walking controllers read from the runtime state, in the forms they use.
+
+The pelvis attitude is the IMU's (its frame is aligned with the pelvis, robot description
+``[frames.imu]``); its angular velocity is the gyro's, turned into world axes; the pelvis
+linear velocity, needed only for the small velocity-product terms of the inverse dynamics, is
+taken as the CoM velocity estimate. Contact is an ankle F/T normal force above a threshold.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from firmware_py.runtime.state import RobotState
+
+
+class MeasuredState:
+    """Preallocated views of one cycle's measurements (refreshed by :meth:`update`)."""
+
+    def __init__(self) -> None:
+        self.quaternion_xyzw = np.array([0.0, 0.0, 0.0, 1.0])
+        self.rotation_pelvis_to_world = np.eye(3)
+        self.angular_velocity_in_world_rad_s = np.zeros(3)
+        self.cop_feet_in_world_m = np.zeros((2, 2))  # rows: right, left
+        self.foot_force_z_n = np.zeros(2)
+        self.foot_loaded = np.zeros(2, dtype=bool)
+        self.time_s = 0.0
+
+    def update(self, state: RobotState, contact_force_n: float) -> None:
+        """Read the cycle's IMU, F/T and CoP estimates and the clock."""
+        w, x, y, z = state.sensors.imu.quaternion_wxyz
+        norm = float(np.sqrt(w * w + x * x + y * y + z * z))
+        if norm < 1e-9:
+            w, x, y, z, norm = 1.0, 0.0, 0.0, 0.0, 1.0
+        w, x, y, z = w / norm, x / norm, y / norm, z / norm
+        q = self.quaternion_xyzw
+        q[0], q[1], q[2], q[3] = x, y, z, w
+        r = self.rotation_pelvis_to_world
+        r[0, 0] = 1.0 - 2.0 * (y * y + z * z)
+        r[0, 1] = 2.0 * (x * y - z * w)
+        r[0, 2] = 2.0 * (x * z + y * w)
+        r[1, 0] = 2.0 * (x * y + z * w)
+        r[1, 1] = 1.0 - 2.0 * (x * x + z * z)
+        r[1, 2] = 2.0 * (y * z - x * w)
+        r[2, 0] = 2.0 * (x * z - y * w)
+        r[2, 1] = 2.0 * (y * z + x * w)
+        r[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+        np.matmul(r, state.sensors.imu.gyro_rad_s, out=self.angular_velocity_in_world_rad_s)
+        estimate = state.estimate
+        self.cop_feet_in_world_m[0] = estimate.cop_right_in_world_m
+        self.cop_feet_in_world_m[1] = estimate.cop_left_in_world_m
+        self.foot_force_z_n[0] = state.sensors.ft_right.force_n[2]
+        self.foot_force_z_n[1] = state.sensors.ft_left.force_n[2]
+        np.greater(self.foot_force_z_n, contact_force_n, out=self.foot_loaded)
+        self.time_s = state.time_ns * 1e-9

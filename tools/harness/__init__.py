@@ -1,0 +1,1 @@
+"""Development harnesses: the controller against the PyBullet plant without the buses."""
