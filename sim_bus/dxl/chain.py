@@ -17,6 +17,11 @@ the Python SDK's unstuffed instruction bodies) and executes each complete instru
 Every instruction leaves a :class:`sim_bus.dxl.wire.Transaction` with its simulated wire time
 (``last_transaction``, ``wire_time_total_s``, ``transaction_count``). Faults come from
 ``chain.faults`` (:class:`sim_bus.dxl.faults.FaultInjector`). Not thread-safe.
+
+Hot path (:mod:`sim_bus.dxl.fastpath`): well-formed instruction bytes are split without the
+general parser, the decoded read instructions of recent packets are kept by their bytes, and
+the motors that hear the bus are kept until an ID, a Baud Rate, the plugged set or the chain's
+baud rate changes; the results are those of the general code.
 """
 
 from __future__ import annotations
@@ -41,22 +46,22 @@ from protocol.dxl import (
     Read,
     Reboot,
     RegWrite,
-    StreamParser,
     SyncRead,
     SyncWrite,
     Write,
-    build_status,
-    decode_instruction,
 )
 from sim_bus.dxl import reads
 from sim_bus.dxl.device import Device, Outcome
 from sim_bus.dxl.errors import DxlSimError, UnknownMotorError
+from sim_bus.dxl.fastpath import ChainParser, decode_command, status_bytes
 from sim_bus.dxl.faults import FaultDecision, FaultInjector
 from sim_bus.dxl.wire import Transaction, WireClock
 from sim_bus.joint import Joint
 
 #: Reply classes for Status Return Level: the lowest level at which each is answered.
 PING, READ, OTHER = 0, 1, 2
+#: Instructions whose decoded form is kept by their bytes (a master repeats them every cycle).
+_REPEATED = frozenset((0x01, 0x02, 0x82, 0x8A, 0x92, 0x9A))
 
 
 class Chain:
@@ -76,8 +81,11 @@ class Chain:
         self.faults = faults or FaultInjector(0)
         self.fast_delay_compounds = fast_delay_compounds
         self.name = name
-        self.parser = StreamParser()
+        self.parser = ChainParser()
         self.unplugged: set[int] = set()
+        self._hearing_cache: dict[int, list[Device]] = {}
+        self._hearing_entries: list[tuple[Device, bytearray, int, int]] = []
+        self._hearing_state: tuple[int, frozenset[int]] = (-1, frozenset())
         self.last_transaction: Transaction | None = None
         self.transaction_count = 0
         self.wire_time_total_s = 0.0
@@ -149,10 +157,29 @@ class Chain:
     # --- execution ----------------------------------------------------------------------
     def listeners(self) -> dict[int, list[Device]]:
         """Motors that hear the bus now, by ID."""
+        return {dxl_id: list(devices) for dxl_id, devices in self._hearing().items()}
+
+    def _hearing(self) -> dict[int, list[Device]]:
+        """:meth:`listeners`, kept while nothing it depends on changed (do not modify it)."""
+        entries, devices = self._hearing_entries, self.devices
+        if len(entries) == len(devices) and self._hearing_state == (
+            self.baud_bps,
+            self.unplugged,
+        ):
+            for device, (known, data, dxl_id, baud) in zip(devices, entries, strict=True):
+                if device is not known or data[7] != dxl_id or data[8] != baud:
+                    break
+            else:
+                return self._hearing_cache
         out: dict[int, list[Device]] = {}
-        for device in self.devices:
+        for device in devices:
             if id(device) not in self.unplugged and device.baud_bps == self.baud_bps:
                 out.setdefault(device.dxl_id, []).append(device)
+        self._hearing_cache = out
+        self._hearing_entries = [
+            (d, d.memory.data, d.memory.data[7], d.memory.data[8]) for d in devices
+        ]
+        self._hearing_state = (self.baud_bps, frozenset(self.unplugged))
         return out
 
     def decide(self, device: Device) -> FaultDecision:
@@ -176,7 +203,7 @@ class Chain:
             return False
         if decision.drop:
             return False
-        data = build_status(reply_id, outcome.error, outcome.data)
+        data = status_bytes(reply_id, outcome.error, outcome.data)
         if decision.corrupt:
             data = self.faults.corrupt(data)
         wire.reply(reply_id, data, device.return_delay_s + decision.delay_s)
@@ -188,7 +215,7 @@ class Chain:
             return None
         wire = WireClock(len(item.raw), self.baud_bps)
         dxl_id = item.raw[4]
-        for device in self.listeners().get(dxl_id, []) if dxl_id != BROADCAST_ID else []:
+        for device in self._hearing().get(dxl_id, []) if dxl_id != BROADCAST_ID else []:
             decision = self.decide(device)
             if device.config.reply_to_bad_crc and not decision.absent:
                 outcome = device.status(ErrorNumber.CRC)
@@ -197,8 +224,14 @@ class Chain:
 
     def _execute(self, packet: Packet) -> Transaction:
         wire = WireClock(len(packet.raw), self.baud_bps)
+        known = self.parser.known.get(packet.raw)
         try:
-            command = decode_instruction(packet)
+            if known is not None:
+                command = known[1]  # a function of the bytes alone
+            else:
+                command = decode_command(packet)
+                if packet.instruction in _REPEATED:
+                    self.parser.remember(packet, command)
         except MalformedPacketError:
             self._each(packet.dxl_id, wire, lambda d: d.status(ErrorNumber.INSTRUCTION), OTHER)
         else:
@@ -211,7 +244,7 @@ class Chain:
         self, dxl_id: int, wire: WireClock, run: Callable[[Device], Outcome], kind: int
     ) -> None:
         """Run ``run(device) -> Outcome`` on the addressed motors; unicast ones reply."""
-        listening = self.listeners()
+        listening = self._hearing()
         if dxl_id == BROADCAST_ID:
             targets = [d for i in sorted(listening) for d in listening[i]]
         else:
@@ -249,7 +282,7 @@ class Chain:
             case ControlTableBackup(restore=restore):
                 each(dxl_id, wire, lambda d: d.backup(restore), OTHER)
             case SyncWrite(address=address, items=items):
-                reads.group_write(self, [(i, address, data) for i, data in items])
+                reads.sync_write(self, address, items)
             case BulkWrite(items=items):
                 reads.group_write(self, list(items))
             case SyncRead(address=address, length=length, ids=ids, fast=fast):

@@ -35,7 +35,7 @@ from protocol.tables import Model
 from sim_bus.dxl.config import DeviceConfig
 from sim_bus.dxl.errors import DxlSimError
 from sim_bus.dxl.joint_model import JointModel, JointModelConfig, default_joint_config
-from sim_bus.dxl.memory import OK, ControlMemory
+from sim_bus.dxl.memory import OK, ControlMemory, Slot
 from sim_bus.dxl.motor import MotorModel
 from sim_bus.joint import Joint
 
@@ -48,6 +48,9 @@ class Outcome:
 
     error: int
     data: bytes = b""
+
+
+_DONE = Outcome(OK)
 
 
 def gear_ratio_of(model: Model) -> float:
@@ -99,6 +102,17 @@ class Device:
         self.fast_read = self.config.fast_read(family)
         self.backup_supported = self.config.backup(family)
         self._step_ns = round(1e9 / self.config.control_rate_hz)
+        self._step_s = self._step_ns * 1e-9
+        self._advance_ns: tuple[float, int] = (0.0, 0)  # last dt_s and its ns (advance)
+        memory = self.memory
+        self._at = tuple(
+            memory.byte_address(n)
+            for n in ("hardware_error_status", "torque_enable", "operating_mode", "shutdown")
+        )
+        if None in self._at:
+            raise DxlSimError(f"model {self.model.name}: status registers are not single bytes")
+        self._srl_at = memory.byte_address("status_return_level")
+        self._loop_resets = frozenset(("torque_enable", "operating_mode"))
         self._pending_ns = 0
         self._registered: tuple[int, bytes] | None = None
         self._backup: bytes | None = None
@@ -136,19 +150,25 @@ class Device:
 
     @property
     def status_return_level(self) -> int:
-        return self.memory.get("status_return_level")
+        if self._srl_at is None:
+            return self.memory.get("status_return_level")
+        return self.memory.data[self._srl_at]
 
     @property
     def hardware_error_status(self) -> int:
-        return self.memory.get("hardware_error_status")
+        return self.memory.data[self._at[0]]
 
     @property
     def torque_on(self) -> bool:
-        return self.memory.get("torque_enable") == 1
+        return self.memory.data[self._at[1]] == 1
 
     def status(self, error: int = OK, data: bytes = b"") -> Outcome:
         """An outcome with the alert bit added while a hardware error is latched."""
-        return Outcome(error | (ALERT if self.hardware_error_status else 0), data)
+        if self.memory.data[self._at[0]]:
+            return Outcome(error | ALERT, data)
+        if error == OK and not data:
+            return _DONE
+        return Outcome(error, data)
 
     def attach_joint(self, joint: Joint) -> None:
         """Drive ``joint`` (e.g. a physics-plant joint, integrated by the plant) from now on."""
@@ -160,13 +180,17 @@ class Device:
     # --- time ---------------------------------------------------------------------------
     def advance(self, dt_s: float) -> None:
         """Run the motor (and its own joint) for ``dt_s`` [s] in whole control steps."""
-        self._pending_ns += round(dt_s * 1e9)
-        steps, self._pending_ns = divmod(self._pending_ns, self._step_ns)
-        dt = self._step_ns * 1e-9
+        last_s, last_ns = self._advance_ns
+        if dt_s != last_s:
+            last_ns = round(dt_s * 1e9)
+            self._advance_ns = (dt_s, last_ns)
+        steps, self._pending_ns = divmod(self._pending_ns + last_ns, self._step_ns)
+        dt = self._step_s
+        motor, data, hes_at = self.motor, self.memory.data, self._at[0]
         for _ in range(steps):
-            self.motor.step(dt)
-            detected = self.motor.detected_errors
-            if detected & ~self.hardware_error_status:
+            motor.step(dt)
+            detected = motor.detected_errors
+            if detected and detected & ~data[hes_at]:
                 self.raise_hardware_error(detected)
 
     def raise_hardware_error(self, bits: int) -> None:
@@ -199,24 +223,54 @@ class Device:
         return self.status(error, data)
 
     def _plan(self, address: int, data: bytes) -> tuple[int, list]:
-        mode = self.memory.get("operating_mode")
-        error, plan = self.memory.plan_write(
-            address, data, torque_on=self.torque_on, position_limited=mode == 3
+        memory = self.memory
+        hes_at, torque_at, mode_at, shutdown_at = self._at
+        error, plan = memory.plan_write(
+            address,
+            data,
+            torque_on=memory.data[torque_at] == 1,
+            position_limited=memory.data[mode_at] == 3,
         )
         if error:
             return error, plan
-        shutdown = self.hardware_error_status & self.memory.get("shutdown")
+        shutdown = memory.data[hes_at] & memory.data[shutdown_at]
         if shutdown and any(it.name == "torque_enable" and v == 1 for it, v in plan):
             return ErrorNumber.RESULT_FAIL, []
         return OK, plan
 
     def write(self, address: int, data: bytes) -> Outcome:
         """Write (0x03): checked as a whole (memory rules, shutdown latch), then stored."""
+        memory = self.memory
+        slot = memory.slots.get(address)
+        if slot is not None and slot.size == len(data):
+            return self._write_item(slot, data)
         error, plan = self._plan(address, data)
         if error:
             return self.status(error)
-        self.memory.commit(plan)
-        if any(it.name in ("torque_enable", "operating_mode") for it, _ in plan):
+        before = memory.version
+        memory.commit(plan)
+        if len(plan) == 1:
+            self.motor.note_write(plan[0][0].name, before)
+        if any(it.name in self._loop_resets for it, _ in plan):
+            self.motor.reset_loops()
+        return self.status()
+
+    def _write_item(self, slot: Slot, data: bytes) -> Outcome:
+        """:meth:`write` of exactly one whole item (the Sync Write of goals): same rules."""
+        memory = self.memory
+        mem = memory.data
+        hes_at, torque_at, mode_at, shutdown_at = self._at
+        error, value = memory.check_item_write(
+            slot, data, torque_on=mem[torque_at] == 1, position_limited=mem[mode_at] == 3
+        )
+        if error:
+            return self.status(error)
+        if value == 1 and slot.name == "torque_enable" and mem[hes_at] & mem[shutdown_at]:
+            return self.status(ErrorNumber.RESULT_FAIL)
+        before = memory.version
+        memory.store(slot, value)
+        self.motor.note_write(slot.name, before)
+        if slot.name in self._loop_resets:
             self.motor.reset_loops()
         return self.status()
 

@@ -19,6 +19,10 @@ Rules (dynamixel.md 1.6, 1.7, 3.1), checked for a whole Write before any byte is
 Indirect Data n reads and writes the byte at the address held in Indirect Address n (one level;
 the rules above apply to the target item). Reads: past the table is an Access Error; undefined
 bytes read as zeros or give an Access Error (``DeviceConfig.undefined_read``).
+
+Hot path: a Write of exactly one whole item that is not Indirect Data (a Sync Write of goals)
+is checked by :meth:`ControlMemory.check_item_write` with the same rules and results as
+:meth:`ControlMemory.plan_write`, from facts about the item computed once (:class:`Slot`).
 """
 
 from __future__ import annotations
@@ -28,6 +32,45 @@ from protocol.tables import Item, Model
 from sim_bus.dxl.config import UndefinedRead
 
 OK = 0
+
+
+class Slot:
+    """What the write rules need of one whole item, computed once (the write fast path)."""
+
+    __slots__ = (
+        "address",
+        "goal_position",
+        "high",
+        "item",
+        "limit_high",
+        "limit_low",
+        "low",
+        "name",
+        "pack",
+        "ram",
+        "size",
+        "unpack",
+        "values",
+        "writable",
+    )
+
+    def __init__(self, item: Item, codec: dict[str, tuple]) -> None:
+        self.item, self.name, self.size, self.address = item, item.name, item.size, item.address
+        self.unpack, self.pack = item.struct.unpack_from, item.struct.pack_into
+        self.values = frozenset(item.values) if item.values is not None else None
+        self.low, self.high = item.min, item.max
+        self.ram, self.writable = not item.eeprom, item.writable
+        self.limit_low = self._limit(item.limit_min, codec)
+        self.limit_high = self._limit(item.limit_max, codec)
+        self.goal_position = item.name == "goal_position"
+
+    def _limit(self, ref: str | None, codec: dict[str, tuple]) -> tuple | None:
+        """``(name, negated, unpack_from, address)`` of a limit reference like ``-torque_limit``."""
+        if ref is None:
+            return None
+        name = ref.lstrip("-")
+        unpack, _, address = codec[name]
+        return (name, ref.startswith("-"), unpack, address)
 
 
 def initial_image(model: Model, firmware: int) -> bytearray:
@@ -67,6 +110,12 @@ class ControlMemory:
         self._codec = {
             it.name: (it.struct.unpack_from, it.struct.pack_into, it.address) for it in model.table
         }
+        #: Address -> Slot of every whole item a Write may address directly (not Indirect Data).
+        self.slots = {
+            it.address: Slot(it, self._codec)
+            for it in model.table
+            if not self._ind_start <= it.address < self._ind_end
+        }
 
     def item(self, name: str) -> Item:
         """The model's item called ``name``."""
@@ -81,6 +130,11 @@ class ControlMemory:
         """Store a raw value without any rule (the device itself, or a test, does this)."""
         self.model.item(name).pack_into(self.data, self._codec[name][2], value)
         self.version += 1
+
+    def byte_address(self, name: str) -> int | None:
+        """The address of item ``name`` if it is one unsigned byte (read as ``data[address]``)."""
+        item = self.model.item(name)
+        return item.address if item.size == 1 and not item.signed else None
 
     def has(self, name: str) -> bool:
         """Whether the model's table has item ``name``."""
@@ -152,6 +206,38 @@ class ControlMemory:
             if not low <= value <= high:
                 return ErrorNumber.DATA_LIMIT, []
         return OK, plan
+
+    def check_item_write(
+        self, slot: Slot, data: bytes, *, torque_on: bool, position_limited: bool
+    ) -> tuple[int, int]:
+        """``(error number, new raw value)`` of a Write of exactly the whole item of ``slot``:
+        :meth:`plan_write`'s checks in its order, for that one item (nothing stored)."""
+        if not slot.writable or (torque_on and not slot.ram):
+            return ErrorNumber.ACCESS, 0
+        value = slot.unpack(data, 0)[0]
+        allowed = slot.values
+        if (allowed is not None and value not in allowed) or not slot.low <= value <= slot.high:
+            return ErrorNumber.DATA_RANGE, 0
+        if slot.goal_position and not position_limited:
+            return OK, value
+        low, high = slot.low, slot.high
+        if slot.limit_low is not None:
+            low = self._slot_bound(slot, slot.limit_low, value)
+        if slot.limit_high is not None:
+            high = self._slot_bound(slot, slot.limit_high, value)
+        if not low <= value <= high:
+            return ErrorNumber.DATA_LIMIT, 0
+        return OK, value
+
+    def _slot_bound(self, slot: Slot, limit: tuple, value: int) -> int:
+        name, negated, unpack, address = limit
+        bound = value if name == slot.name else unpack(self.data, address)[0]
+        return -bound if negated else bound
+
+    def store(self, slot: Slot, value: int) -> None:
+        """Store a value checked by :meth:`check_item_write`."""
+        slot.pack(self.data, slot.address, value)
+        self.version += 1
 
     def _bound(self, ref: str | None, pending: dict[str, int], default: int) -> int:
         """Value of a limit reference like ``"-torque_limit"`` (pending writes count)."""

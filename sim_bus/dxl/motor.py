@@ -22,6 +22,7 @@ the model's LSB, current with seeded Gaussian noise, input voltage, temperature,
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 
@@ -33,6 +34,9 @@ from sim_bus.dxl.memory import ControlMemory
 from sim_bus.dxl.profile import profile_step
 from sim_bus.joint import Joint
 
+#: Present registers every model has, in the order :meth:`MotorModel.refresh` computes them.
+PRESENT_BASE = ("present_position", "present_velocity", "present_current")
+PRESENT_BASE += ("present_input_voltage", "present_temperature", "moving")
 BIT_INPUT_VOLTAGE = 0x01
 BIT_OVERHEATING = 0x04
 _INF = math.inf
@@ -72,10 +76,18 @@ class MotorModel:
         self.tick_rad = tables.rad_per_tick(model.resolution)
         self.resolution = model.resolution
         self.scaling = config.scaling(model.family)
+        self._present_base = tuple(
+            (item.struct.pack_into, item.address, item.min, item.max)
+            for item in (model.item(n) for n in PRESENT_BASE)
+        )
         self._present = [
             (name, item.struct.pack_into, item.address, item.min, item.max)
             for name, item in ((n, model.item(n)) for n in self._present_names(memory))
         ]
+        homing = model.item("homing_offset")
+        self._homing = (homing.struct.unpack_from, homing.address)
+        self._torque_per_a = self.kt * config.gear_efficiency
+        self._loader = self._loaders()
         self.current_a = 0.0
         self.temperature_c = config.ambient_temperature_c
         self.voltage_v = config.supply_voltage_v
@@ -87,11 +99,10 @@ class MotorModel:
 
     @staticmethod
     def _present_names(memory: ControlMemory) -> list[str]:
-        names = ["present_position", "present_velocity", "present_current"]
-        names += ["present_input_voltage", "present_temperature", "moving"]
+        """The present registers besides :data:`PRESENT_BASE` that the model has."""
         extra = ["realtime_tick", "moving_status", "present_pwm"]
         extra += ["velocity_trajectory", "position_trajectory"]
-        return names + [n for n in extra if memory.has(n)]
+        return [n for n in extra if memory.has(n)]
 
     def reset_loops(self) -> None:
         """Forget integrators and profile: the reference restarts at the joint's position."""
@@ -102,37 +113,101 @@ class MotorModel:
         self.int_position = 0.0
 
     # --- parameters from the table, re-read only after a write ------------------------
+    def _loaders(self) -> dict[str, Callable[[], None]]:
+        """Item name -> the loader of the parameters that depend on it (see note_write)."""
+        groups: list[tuple[Callable[[], None], tuple[str, ...]]] = [
+            (self._load_mode, ("operating_mode", "torque_enable")),
+            (self._load_current, (self.limit_name, self.goal_current_name)),
+            (self._load_velocity, ("velocity_limit", "goal_velocity", "goal_acceleration")),
+            (self._load_position, ("homing_offset", "goal_position")),
+            (self._load_gains, ("velocity_p_gain", "velocity_i_gain", "position_p_gain")),
+            (self._load_limits, ("temperature_limit", "min_voltage_limit", "max_voltage_limit")),
+        ]
+        if not self.pro_r:
+            groups += [
+                (self._load_velocity, ("profile_velocity", "profile_acceleration")),
+                (self._load_gains, ("position_i_gain", "position_d_gain")),
+                (self._load_pwm, ("pwm_limit", "goal_pwm")),
+            ]
+        groups.append((self._load_limits, ("moving_threshold",)))
+        return {name: load for load, names in groups for name in names}
+
     def _load(self) -> None:
-        get, cfg = self.mem.get, self.scaling
+        """Every parameter from the table."""
+        self._load_mode()
+        self._load_current()
+        self._load_velocity()
+        self._load_position()
+        self._load_gains()
+        self._load_pwm()
+        self._load_limits()
+
+    def note_write(self, name: str, before: int) -> None:
+        """Item ``name`` was just stored, the memory version moving on from ``before``: if the
+        parameters were up to date, re-read only those that depend on it."""
+        if self._version != before:
+            return  # already behind: everything is re-read at the next use
+        load = self._loader.get(name)
+        if load is not None:
+            load()
+        self._version = self.mem.version
+
+    def _load_mode(self) -> None:
+        get = self.mem.get
         self.mode = get("operating_mode")
         self.torque_on = get("torque_enable") == 1
+
+    def _load_current(self) -> None:
+        get = self.mem.get
         self.i_limit = get(self.limit_name) * self.i_scale
         self.goal_i = get(self.goal_current_name) * self.i_scale
+        if self.pro_r:
+            self.i_cap = min(abs(self.goal_i), self.i_limit) if self.goal_i else self.i_limit
+        else:
+            self.i_cap = self.i_limit
+
+    def _load_velocity(self) -> None:
+        get = self.mem.get
         self.v_limit = get("velocity_limit") * self.v_scale
         self.goal_w = get("goal_velocity") * self.v_scale
-        self.homing = get("homing_offset")
-        self.goal_rad = (
-            get("goal_position") - self.homing + self.turn_offset_ticks
-        ) * self.tick_rad
-        self.kvp = get("velocity_p_gain") * cfg.velocity_p
-        self.kvi = get("velocity_i_gain") * cfg.velocity_i
-        self.kpp = get("position_p_gain") * cfg.position_p
         if self.pro_r:
             accel = get("goal_acceleration") * self.a_scale
             on = accel > 0.0 and self.goal_w != 0.0
             self.prof_v, self.prof_a = (abs(self.goal_w), accel) if on else (_INF, _INF)
             self.v_cap = abs(self.goal_w) or self.v_limit
-            self.i_cap = min(abs(self.goal_i), self.i_limit) if self.goal_i else self.i_limit
-            self.kpi = self.kpd = 0.0
-            self.pwm = self.pwm_limit = 0.0
         else:
             self.prof_v = get("profile_velocity") * self.v_scale or _INF
             self.prof_a = get("profile_acceleration") * self.a_scale or _INF
-            self.v_cap, self.i_cap = self.v_limit, self.i_limit
+            self.v_cap = self.v_limit
+
+    def _load_position(self) -> None:
+        get = self.mem.get
+        self.homing = get("homing_offset")
+        self.goal_rad = (
+            get("goal_position") - self.homing + self.turn_offset_ticks
+        ) * self.tick_rad
+
+    def _load_gains(self) -> None:
+        get, cfg = self.mem.get, self.scaling
+        self.kvp = get("velocity_p_gain") * cfg.velocity_p
+        self.kvi = get("velocity_i_gain") * cfg.velocity_i
+        self.kpp = get("position_p_gain") * cfg.position_p
+        if self.pro_r:
+            self.kpi = self.kpd = 0.0
+        else:
             self.kpi = get("position_i_gain") * cfg.position_i
             self.kpd = get("position_d_gain") * cfg.position_d
-            self.pwm_limit = get("pwm_limit")
-            self.pwm = get("goal_pwm") / self.pwm_limit if self.pwm_limit else 0.0
+
+    def _load_pwm(self) -> None:
+        if self.pro_r:
+            self.pwm = self.pwm_limit = 0.0
+            return
+        get = self.mem.get
+        self.pwm_limit = get("pwm_limit")
+        self.pwm = get("goal_pwm") / self.pwm_limit if self.pwm_limit else 0.0
+
+    def _load_limits(self) -> None:
+        get = self.mem.get
         self.temp_limit = get("temperature_limit")
         self.volt_range = (get("min_voltage_limit") * 0.1, get("max_voltage_limit") * 0.1)
         self.moving_threshold = get("moving_threshold")
@@ -155,7 +230,7 @@ class MotorModel:
         else:
             current = self._velocity_loop(self._position_loop(dt_s), dt_s)
         self.current_a = current
-        self.joint.apply_torque(self.kt * self.config.gear_efficiency * current)
+        self.joint.apply_torque(self._torque_per_a * current)
         if self.owns_joint:
             self.joint.step(dt_s)  # type: ignore[attr-defined]
         self._thermal(dt_s)
@@ -212,19 +287,27 @@ class MotorModel:
         if self._version != self.mem.version:
             self._load()
             self._version = self.mem.version
-        cfg, rng = self.config, self.rng
-        velocity = round(self.joint.velocity() / self.v_scale)
+        cfg, rng, joint = self.config, self.rng, self.joint
+        velocity = round(joint.velocity() / self.v_scale)
         moving = abs(velocity) > self.moving_threshold or self.profiling
-        duty = self.current_a / self.i_limit if self.i_limit else 0.0
         noise_a = cfg.current_noise_a * rng.standard_normal() if cfg.current_noise_a else 0.0
         noise_v = cfg.voltage_noise_v * rng.standard_normal() if cfg.voltage_noise_v else 0.0
+        data = self.mem.data
+        homing_unpack, homing_at = self._homing
+        position = round(joint.position() / self.tick_rad)
+        position += homing_unpack(data, homing_at)[0] - self.turn_offset_ticks
+        current = round((self.current_a + noise_a) / self.i_scale)
+        volts = round((self.voltage_v + noise_v) * 10.0)
+        values = (position, velocity, current, volts, round(self.temperature_c), int(moving))
+        for (pack, address, low, high), value in zip(self._present_base, values, strict=True):
+            pack(data, address, value if low <= value <= high else (low if value < low else high))
+        if self._present:
+            self._refresh_extras(data, moving)
+
+    def _refresh_extras(self, data: bytearray, moving: bool) -> None:
+        """The present registers only some models have (P series)."""
+        duty = self.current_a / self.i_limit if self.i_limit else 0.0
         values = {
-            "present_position": self.position_ticks(),
-            "present_velocity": velocity,
-            "present_current": round((self.current_a + noise_a) / self.i_scale),
-            "present_input_voltage": round((self.voltage_v + noise_v) * 10.0),
-            "present_temperature": round(self.temperature_c),
-            "moving": int(moving),
             "realtime_tick": int(self.time_s * 1000.0) % 32768,
             "moving_status": (2 if self.profiling else 0) | (0 if moving else 1),
             "present_pwm": round(duty * self.pwm_limit),
@@ -233,6 +316,5 @@ class MotorModel:
             + self.homing
             - self.turn_offset_ticks,
         }
-        data = self.mem.data
         for name, pack, address, low, high in self._present:
             pack(data, address, max(low, min(high, values[name])))

@@ -33,10 +33,20 @@ READ_LEVEL = 1
 
 def group_write(chain: Chain, items: list[tuple[int, int, bytes]]) -> None:
     """``(id, address, data)`` writes executed without replies."""
-    listening = chain.listeners()
+    listening = chain._hearing()
     for dxl_id, address, data in items:
-        for device in listening.get(dxl_id, []):
+        for device in listening.get(dxl_id, ()):
             if not chain.decide(device).absent:
+                device.write(address, data)
+
+
+def sync_write(chain: Chain, address: int, items: tuple[tuple[int, bytes], ...]) -> None:
+    """A Sync Write's ``(id, data)`` items at ``address``: :func:`group_write`."""
+    listening = chain._hearing()
+    decide = chain.decide
+    for dxl_id, data in items:
+        for device in listening.get(dxl_id, ()):
+            if not decide(device).absent:
                 device.write(address, data)
 
 
@@ -47,7 +57,7 @@ def group_read(
     if fast:
         _fast_read(chain, wire, items)
         return
-    listening = chain.listeners()
+    listening = chain._hearing()
     for dxl_id, address, length in items:
         devices = listening.get(dxl_id)
         if not devices:
@@ -62,7 +72,7 @@ def group_read(
 
 
 def _fast_read(chain: Chain, wire: WireClock, items: list[tuple[int, int, int]]) -> None:
-    listening = chain.listeners()
+    listening = chain._hearing()
     segments: list[tuple[int, int, bytes]] = []
     corrupt: list[int] = []
     refusals = []
