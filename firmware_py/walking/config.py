@@ -160,6 +160,8 @@ class WalkingConfig:
         update_period_s: the step-timing update period [s].
         weights: eq. 7's ``(a1, a2)`` [1/m^2].
         dcm_tolerance_m: eq. 7's ``(Delta x, Delta y)`` [m]; None: the lipsim default.
+        ds_horizon_s: the double-support DCM feedback aims this far past the end of the double
+            support [s] (:mod:`~firmware_py.walking.tracking`; ``T_ss`` is the LIP walker's).
         settle_s: double-support settle at rest before the walk starts [s].
         joint_acceleration_limit_rad_s2: clip of those accelerations [rad/s^2].
         acceleration_filter_s: time constant of the low-pass on the reference joint
@@ -175,6 +177,7 @@ class WalkingConfig:
     update_period_s: float = 0.1
     weights: tuple[float, float] = (1.0, 1.0)
     dcm_tolerance_m: tuple[float, float] | None = None
+    ds_horizon_s: float = 0.6
     settle_s: float = 0.5
     acceleration_filter_s: float = 0.01
     joint_acceleration_limit_rad_s2: float = 300.0

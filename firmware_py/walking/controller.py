@@ -30,7 +30,7 @@ import pinocchio as pin
 
 from firmware_py.lip.reference import PhaseKind
 from firmware_py.lip.regions import box_polygon, hull_of_boxes
-from firmware_py.lipsim.controller import StepPlan, cop_command
+from firmware_py.lipsim.controller import StepPlan
 from firmware_py.model import RobotModel
 from firmware_py.runtime.state import JointCommand, RobotState
 from firmware_py.walking.com import ComIntegrator, PelvisPlacement
@@ -42,6 +42,7 @@ from firmware_py.walking.measured import MeasuredState
 from firmware_py.walking.planner import WalkingPlanner
 from firmware_py.walking.standing import StandingController
 from firmware_py.walking.swing import SwingTrajectory
+from firmware_py.walking.tracking import walking_cop_command
 
 __all__ = ["StandingController", "WalkingController"]
 
@@ -184,7 +185,8 @@ class WalkingController:
         if plan is not None and plan.touchdown_time_s < now + dt_s:
             # Waiting for the contact past the planned touchdown: eq. 5 over one period.
             plan = StepPlan(now + dt_s, plan.dcm_target_in_world, plan.source)
-        cop, nominal = cop_command(phase, elapsed, now, dcm, plan, self.planner.walk_config)
+        cop, nominal = walking_cop_command(phase, elapsed, now, dcm, plan,
+                                           self.planner.walk_config, c.ds_horizon_s)
         self.cop_command_in_world, self.cop_nominal_in_world = cop, nominal
         cop_meas = (float(est.cop_measured_in_world_m[0]), float(est.cop_measured_in_world_m[1]))
         self.com.step(cop, cop_meas, est.com_position_in_world_m, est.com_velocity_in_world_m_s,

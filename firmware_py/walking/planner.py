@@ -31,7 +31,6 @@ from firmware_py.lip.footsteps import make_footstep_plan
 from firmware_py.lip.reference import PhaseKind, make_dcm_reference, sample_phase
 from firmware_py.lipsim.config import Timing
 from firmware_py.lipsim.controller import (
-    cop_command,
     optimized_step_plan,
     solver_for,
     step_timing_problem,
@@ -40,6 +39,7 @@ from firmware_py.runtime.state import PlanState, RobotState
 from firmware_py.step_timing.problem import StepTimingProblem
 from firmware_py.walking.config import WalkingConfig
 from firmware_py.walking.schedule import GaitSchedule
+from firmware_py.walking.tracking import walking_cop_command
 
 Vec2 = tuple[float, float]
 
@@ -50,14 +50,15 @@ def swing_floored_problem(problem: StepTimingProblem, elapsed_s: float, planned_
 
     The swing path left is estimated as the fraction of the currently planned single support
     still to go, ``1 - elapsed / planned``; the leg needs at least ``min_swing_time_s`` times
-    that [s]. The upper bound is raised with it if needed, so the interval stays valid.
+    that [s]. The floor never passes the upper bound (``T_max``): at the end of the window
+    the step ends whatever the swing.
     """
     left = 1.0 - elapsed_s / planned_s if planned_s > 0.0 else 0.0
-    floor = min_swing_time_s * min(max(left, 0.0), 1.0)
     low, high = problem.remaining_time_bounds
+    floor = min(min_swing_time_s * min(max(left, 0.0), 1.0), high)
     if floor <= low:
         return problem
-    return dataclasses.replace(problem, remaining_time_bounds=(floor, max(high, floor)))
+    return dataclasses.replace(problem, remaining_time_bounds=(floor, high))
 
 
 class WalkingPlanner:
@@ -87,7 +88,10 @@ class WalkingPlanner:
         phase = schedule.phase
         dcm = (float(state.estimate.dcm_in_world_m[0]), float(state.estimate.dcm_in_world_m[1]))
         elapsed = schedule.time_in_phase(now)
-        if self._solve is not None and phase.kind is PhaseKind.SINGLE:
+        plan = schedule.step_plan
+        if (self._solve is not None and phase.kind is PhaseKind.SINGLE and plan is not None
+                and now < plan.touchdown_time_s):
+            # (Past the planned touchdown the step only waits for its contact.)
             self._optimize(phase, elapsed, now, dcm)
         self.write(now, dcm, plan_out)
 
@@ -112,7 +116,8 @@ class WalkingPlanner:
         schedule = self.schedule
         phase = schedule.phase
         elapsed = schedule.time_in_phase(now)
-        cop, _ = cop_command(phase, elapsed, now, dcm, schedule.step_plan, self.walk_config)
+        cop, _ = walking_cop_command(phase, elapsed, now, dcm, schedule.step_plan,
+                                     self.walk_config, self.config.ds_horizon_s)
         plan_out.cop_desired_in_world_m[0], plan_out.cop_desired_in_world_m[1] = cop
         if phase.kind is PhaseKind.SINGLE and schedule.step_plan is not None:
             target = schedule.step_plan.dcm_target_in_world
