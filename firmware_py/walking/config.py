@@ -81,7 +81,7 @@ class SwingConfig:
     height_m: float = 0.06
     press_m: float = 0.02
     press_speed_m_s: float = 0.2
-    junction_fraction: float = 0.2
+    junction_fraction: float = 0.1
     measured_pelvis_phase: float = 0.4
 
 
@@ -123,7 +123,7 @@ class ComConfig:
             CoM evaluation) [-].
     """
 
-    cop_gain: float = 0.0
+    cop_gain: float = 5.0
     cop_error_limit_m: float = 0.05
     anchor_time_s: float = 0.1
     anchor_velocity_time_s: float = 0.1
@@ -177,7 +177,7 @@ class WalkingConfig:
     update_period_s: float = 0.1
     weights: tuple[float, float] = (1.0, 1.0)
     dcm_tolerance_m: tuple[float, float] | None = None
-    ds_horizon_s: float = 0.6
+    ds_horizon_s: float = 0.2
     settle_s: float = 0.5
     acceleration_filter_s: float = 0.01
     joint_acceleration_limit_rad_s2: float = 300.0

@@ -54,7 +54,8 @@ class HarnessConfig:
         pushes: pushes on the pelvis (onset by time or by step and phase, as the LIP walker's).
         initial_joint_noise_rad: std of the noise on the standing posture at spawn [rad].
         com_noise_m / com_velocity_noise_m_s: std of white noise on the CoM estimate.
-        push_threshold_m: push detector: DCM innovation per cycle that asks for a re-plan [m].
+        push_force_threshold_n: push detector: estimated external force that asks for a
+            re-plan [N].
         rest_s: simulated time at rest after the last step [s].
         brick_height_m: height of the bricks [m].
         plant_matched_model: give the controller the plant's lumped-rotor-inertia model
@@ -67,7 +68,7 @@ class HarnessConfig:
     initial_joint_noise_rad: float = 0.003
     com_noise_m: float = 0.0
     com_velocity_noise_m_s: float = 0.0
-    push_threshold_m: float = 3e-3
+    push_force_threshold_n: float = 30.0
     rest_s: float = 1.0
     brick_height_m: float = 0.05
     plant_matched_model: bool = True
@@ -96,7 +97,8 @@ class _Loop:
         self.command = JointCommand.create(len(self.plant.joints))
         self.torque = np.zeros(len(self.plant.joints))
         self.estimator = GroundTruthEstimator(
-            self.plant, config.walking.omega, push_threshold_m=config.push_threshold_m,
+            self.plant, config.walking.omega,
+            push_force_threshold_n=config.push_force_threshold_n,
             com_noise_m=config.com_noise_m, com_velocity_noise_m_s=config.com_velocity_noise_m_s,
             rng=np.random.default_rng(config.seed + 1), dt_s=self.dt)
         self.support_height_m = self.plant.terrain.start_support_height_m
