@@ -41,6 +41,12 @@ class BusMasterConfig:
         startup_margin_s: reply slack of the start-up exchanges (ping, read, write) [s].
         startup_attempts: tries of a start-up exchange that got no or a corrupt reply.
         max_latency_timer_ms: highest FTDI latency timer accepted for closed-loop control [ms].
+        request_ahead: send each cycle's Sync Read requests right after the previous cycle's
+            Sync Write, so the chains answer while the runtime waits for its next deadline and
+            the cycle only collects the replies (the measurements are then older by the time
+            from the end of one cycle to the start of the next). ``None``: the application
+            chooses (on in real time, where the wait would otherwise be spent inside the
+            cycle; off in lockstep, where replies are instant).
     """
 
     baud_bps: int | None = None
@@ -53,6 +59,7 @@ class BusMasterConfig:
     startup_margin_s: float = 0.02
     startup_attempts: int = 3
     max_latency_timer_ms: int = 1
+    request_ahead: bool | None = None
 
     def __post_init__(self) -> None:
         if self.baud_bps is not None and (

@@ -8,8 +8,11 @@
   chain, else builds the per-chain cycle (:class:`~firmware_py.busmaster.chain.ChainMaster`)
   with timeouts from the wire-time model at the rate and return delays read back;
 * :meth:`DxlBusMaster.read` — every chain's Sync Read request goes out first, then the
-  replies are collected chain by chain (the chains' waits overlap);
-* :meth:`DxlBusMaster.write` — the command by its mode (never anything when read-only);
+  replies are collected chain by chain (the chains' waits overlap); with ``request_ahead``
+  the requests already went out at the end of the previous cycle and only the replies are
+  collected (the round trip then spans the wait between the two cycles);
+* :meth:`DxlBusMaster.write` — the command by its mode (never a motor write when read-only),
+  then with ``request_ahead`` the next cycle's requests;
 * :meth:`DxlBusMaster.shutdown` — after the loop: Torque Enable 0 to every motor again, this
   time one by one with their status replies, so the report says which ones confirmed it.
 
@@ -25,13 +28,15 @@ from dataclasses import dataclass
 import numpy as np
 
 from firmware_py.bus import BusError, ReplyTiming
-from firmware_py.busmaster.chain import ChainMaster
+from firmware_py.busmaster.chain import ALERT_UNREAD, ChainMaster
 from firmware_py.busmaster.config import BusMasterConfig
 from firmware_py.busmaster.errors import BusMasterConfigError, BusMasterError, StartupError
+from firmware_py.busmaster.frame import JointFrame
 from firmware_py.busmaster.layout import ChainLayout, chain_layouts
 from firmware_py.busmaster.startup import ChainStart, start_chain, startup_client
 from firmware_py.runtime.state import ChainStatus, JointCommand, JointState
 from protocol.robot import RobotDescription
+from protocol.telemetry.codes import CommandMode
 from protocol.transport import Transport
 
 
@@ -68,8 +73,12 @@ class DxlBusMaster:
             )
         self.transports = tuple(transports)
         self.read_only = read_only
+        self.request_ahead = bool(self.config.request_ahead)
+        self._requested = False
         self._now_ns = now_ns
         self.chains: tuple[ChainMaster, ...] = ()
+        self.frame: JointFrame | None = None
+        self._joint_chain: tuple[tuple[ChainMaster, int], ...] = ()
         self.joint_count = len(description.actuated_joints)
         self.temperature_degc = np.zeros(self.joint_count)
 
@@ -88,6 +97,7 @@ class DxlBusMaster:
         if problems:
             raise StartupError(tuple(problems))
         chains = []
+        frame = JointFrame(self.layouts)
         for layout, transport, fact in zip(self.layouts, self.transports, facts, strict=True):
             baud = self.config.baud_bps or fact.baud_bps
             if baud is None:
@@ -97,10 +107,13 @@ class DxlBusMaster:
                 turnaround_s=self.config.turnaround_s,
                 margin_s=self.config.reply_margin_s,
             )
-            chains.append(ChainMaster(layout, transport, timing, baud, self._now_ns))
+            chains.append(ChainMaster(layout, transport, timing, baud, self._now_ns, frame))
             for motor in layout.motors:
                 self.temperature_degc[motor.joint_index] = fact.temperature_degc[motor.dxl_id]
         self.chains = tuple(chains)
+        self.frame = frame
+        where = {m.joint_index: (c, k) for c in chains for k, m in enumerate(c.layout.motors)}
+        self._joint_chain = tuple(where[j] for j in range(self.joint_count))
         return StartupReport(
             chains=tuple(layout.name for layout in self.layouts),
             baud_bps=tuple(c.baud_bps for c in self.chains),
@@ -124,10 +137,15 @@ class DxlBusMaster:
     # --- the cycle ----------------------------------------------------------------------
     def read(self, joints: JointState, chains: ChainStatus, cycle: int) -> None:
         """Sync Read every chain into ``joints`` and ``chains`` (see the module docstring)."""
-        for chain in self.chains:
-            chain.send_request()
+        frame = self.frame
+        if frame is None:
+            raise BusMasterError("bus master read before start-up")
+        if not self._requested:
+            for chain in self.chains:
+                chain.send_request()
+        self._requested = False
         for k, chain in enumerate(self.chains):
-            chain.receive(joints)
+            chain.receive()
             chains.round_trip_ns[k] = chain.round_trip_ns
             if chain.errors:
                 chains.errors[k] += chain.errors
@@ -135,14 +153,34 @@ class DxlBusMaster:
                 chains.timeouts[k] += chain.timeouts
             if chain.alerts:
                 chains.alerts[k] += chain.alerts
+        frame.convert(joints)
+        unread = frame.alerts_to_read()
+        if unread.any():  # only when a motor newly reports a hardware problem
+            for joint in np.flatnonzero(unread).tolist():
+                chain, motor = self._joint_chain[joint]
+                status = chain.read_hardware_error(motor)
+                frame.set_hardware_error(joint, status, status != ALERT_UNREAD)
+        np.copyto(joints.error_flags, frame.hardware_error_status)
 
     def write(self, command: JointCommand, cycle: int) -> None:
-        """Send ``command`` to every chain by its mode; nothing at all when read-only."""
-        if self.read_only:
-            return
-        goal, mode = command.goal_current_a, command.mode
-        for chain in self.chains:
-            chain.write(goal, mode)
+        """Send ``command`` to every chain by its mode (never when read-only); then, with
+        ``request_ahead``, the next cycle's Sync Read requests."""
+        frame = self.frame
+        if frame is None:
+            return  # never started (start-up refused): nothing may be sent
+        if not self.read_only:
+            mode = command.mode
+            raw = (
+                frame.goal_raw
+                if mode == CommandMode.TORQUE_OFF
+                else frame.goals(command.goal_current_a)
+            )
+            for chain in self.chains:
+                chain.write(raw, mode)
+        if self.request_ahead:
+            for chain in self.chains:
+                chain.send_request()
+            self._requested = True
 
     # --- after the loop -----------------------------------------------------------------
     def shutdown(self) -> tuple[str, ...]:
@@ -169,12 +207,13 @@ class DxlBusMaster:
     # --- figures ------------------------------------------------------------------------
     def motor_counts(self) -> tuple[np.ndarray, np.ndarray]:
         """``(errors, timeouts)`` per joint in Strider's order since start (new arrays)."""
-        errors = np.zeros(self.joint_count, dtype=np.int64)
-        timeouts = np.zeros(self.joint_count, dtype=np.int64)
-        for chain in self.chains:
-            errors[chain.joint_indices] = chain.motor_errors
-            timeouts[chain.joint_indices] = chain.motor_timeouts
-        return errors, timeouts
+        if not self.chains:
+            zeros = np.zeros(self.joint_count, dtype=np.int64)
+            return zeros, zeros.copy()
+        return (
+            self.frame.motor_errors.astype(np.int64),
+            self.frame.motor_timeouts.astype(np.int64),
+        )
 
     @property
     def torque_on(self) -> bool:

@@ -13,6 +13,7 @@ from firmware_py.busmaster import (
     DxlBusMaster,
     chain_layouts,
 )
+from firmware_py.busmaster.frame import JointFrame
 from firmware_py.runtime.state import JointCommand, RobotState
 from protocol import tables
 from protocol.dxl import build_read, build_status
@@ -111,12 +112,20 @@ def test_an_alert_whose_status_cannot_be_read_is_flagged_and_read_again() -> Non
     block = bytes(12)
     replies = b"".join(build_status(i, 0x80 if i == 2 else 0, block) for i in layout.ids)
     transport = ScriptedTransport([replies, b"", replies, build_status(2, 0x80, b"\x04")])
-    chain = ChainMaster(layout, transport, ReplyTiming(return_delay_s=0.0), 4_000_000, lambda: 0)
-    joints = RobotState.create(20, 3).joints
+    frame = JointFrame([layout])
+    chain = ChainMaster(
+        layout, transport, ReplyTiming(return_delay_s=0.0), 4_000_000, lambda: 0, frame
+    )
     chain.send_request()
-    chain.receive(joints)  # alert on ID 2; its Hardware Error Status read gets no answer
-    assert joints.error_flags[1] == ALERT_UNREAD and chain.alerts == 1
+    chain.receive()
+    assert chain.alerts == 1 and chain.timeouts == 0
+    frame.convert(RobotState.create(6, 1).joints)
+    assert frame.alerts_to_read().tolist() == [False, True, False, False, False, False]
+    assert chain.read_hardware_error(1) == ALERT_UNREAD  # the Read gets no answer
+    frame.set_hardware_error(1, ALERT_UNREAD, False)
     chain.send_request()
-    chain.receive(joints)  # read again: overheating
-    assert joints.error_flags[1] == 1 << 2
+    chain.receive()
+    frame.convert(RobotState.create(6, 1).joints)
+    assert frame.alerts_to_read()[1]  # still unknown: read again
+    assert chain.read_hardware_error(1) == 1 << 2  # overheating
     assert transport.written[1] == build_read(2, 892, 1) == transport.written[3]

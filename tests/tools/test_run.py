@@ -1,0 +1,156 @@
+"""``strider run``: lockstep by default (JSON summary, config file errors, flags), and in real
+time on the ptys of ``strider sim serve --robot`` in another process, with a telemetry
+subscriber killed halfway."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import sys
+import textwrap
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from protocol.telemetry.schema import TelemetrySchema
+from tools import cli
+
+DEADLINE_S = 60.0
+STRIDER = [sys.executable, "-m", "tools.cli"]
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def test_run_sim_prints_one_json_object_with_units(capsys: pytest.CaptureFixture[str]) -> None:
+    code = cli.main(["run", "--sim", "--duration", "0.3", "--no-telemetry", "--json"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    summary = json.loads(captured.out)
+    assert summary["final_state"] == "OFF" and summary["backend"] == "sim"
+    assert summary["cycles"] >= 60 + 20 and summary["deadline_misses"] == 0
+    assert "STAND@" in summary["safety_transitions"]
+    for key in ("period_error_p99_us", "round_trip_p50_us_right_leg", "timeouts_arms"):
+        assert key in summary
+    assert "strider run (sim, sim time)" in captured.err  # the human report goes to stderr
+
+
+def test_a_config_file_with_an_unknown_key_is_refused_naming_file_and_key(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    path = tmp_path / "bad.toml"
+    path.write_text("[bus]\nread_block = 'direct'\nretries = 3\n")
+    assert cli.main(["run", "--config", str(path), "--duration", "0.1"]) == 2
+    err = capsys.readouterr().err
+    assert f"{path}: bus.retries: unknown key" in err
+
+
+def test_ports_need_a_can_bus_and_one_port_per_chain(capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["run", "--port", "/dev/null", "--duration", "1"]) == 2
+    assert "--port needs --can" in capsys.readouterr().err
+    assert cli.main(["run", "--port", "/dev/a,/dev/b", "--can", "slcan:/dev/c"]) == 2
+    assert "2 port(s) for 3 chains" in capsys.readouterr().err
+
+
+def test_read_only_stays_ready_and_writes_nothing(capsys: pytest.CaptureFixture[str]) -> None:
+    code = cli.main(["run", "--read-only", "--duration", "0.2", "--no-telemetry", "--json"])
+    summary = json.loads(capsys.readouterr().out)
+    assert code == 0 and summary["read_only"] is True
+    assert (
+        "READY@" in summary["safety_transitions"] and "STAND" not in summary["safety_transitions"]
+    )
+
+
+SUBSCRIBER = textwrap.dedent(
+    """
+    import sys, time, zenoh
+    config = zenoh.Config()
+    for key, value in (("mode", '"peer"'), ("connect/endpoints", f'["{sys.argv[1]}"]'),
+                       ("listen/endpoints", "[]"), ("scouting/multicast/enabled", "false"),
+                       ("scouting/gossip/enabled", "false")):
+        config.insert_json5(key, value)
+    session = zenoh.open(config)
+    count = 0
+    def on_sample(sample):
+        global count
+        count += 1
+        if count == 1:
+            print("first", flush=True)
+    session.declare_subscriber("strider/strider/telemetry", on_sample)
+    time.sleep(60)
+    """
+)
+
+
+def read_endpoints(process: subprocess.Popen[str]) -> dict[str, str]:
+    assert process.stdout is not None
+    lines = []
+    while len(lines) < 4 and (line := process.stdout.readline()):
+        lines.append(line.strip())
+    return dict(line.split(" ", 1) for line in lines)
+
+
+@pytest.mark.slow
+def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfway() -> None:
+    import zenoh
+
+    from firmware_py.telemetry.zenoh_config import zenoh_config
+
+    port = free_port()
+    endpoint = f"tcp/127.0.0.1:{port}"
+    env = dict(os.environ, PYTHONUNBUFFERED="1")
+    server_cmd = [*STRIDER, "sim", "serve", "--robot", "--pty", "--can-pty", "--duration", "45"]
+    with subprocess.Popen(
+        server_cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+    ) as server:
+        try:
+            endpoints = read_endpoints(server)
+            ports = ",".join(endpoints[name] for name in ("right_leg", "left_leg", "arms"))
+            run_cmd = [*STRIDER, "run", "--port", ports, "--can", f"slcan:{endpoints['can']}"]
+            run_cmd += ["--duration", "5", "--zenoh-listen", endpoint, "--json"]
+            records: list[bytes] = []
+            with subprocess.Popen(
+                run_cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+            ) as runner:
+                time.sleep(1.0)  # start-up of the buses
+                watcher = subprocess.Popen(
+                    [sys.executable, "-c", SUBSCRIBER, endpoint],
+                    stdout=subprocess.PIPE,
+                    text=True,
+                )
+                with zenoh.open(zenoh_config(connect=[endpoint])) as session:
+                    session.declare_subscriber(
+                        "strider/strider/telemetry",
+                        lambda sample: records.append(bytes(sample.payload.to_bytes())),
+                    )
+                    time.sleep(2.0)
+                    watcher.kill()  # a subscriber dies halfway through the run
+                    watcher.wait(DEADLINE_S)
+                    out, err = runner.communicate(timeout=DEADLINE_S)
+        finally:
+            server.send_signal(signal.SIGTERM)
+            server.communicate(timeout=DEADLINE_S)
+    print(err)
+    assert runner.returncode == 0, err
+    summary = json.loads(out)
+    assert "deadline misses" in err and "round trip p50" in err  # the printed summary
+    assert "STAND@" in summary["safety_transitions"] and summary["final_state"] == "OFF"
+    assert not summary["fault"], summary["fault"]
+    schema = TelemetrySchema()
+    decoded = np.frombuffer(
+        b"".join(r for r in records if len(r) == schema.record_size), dtype=schema.dtype
+    )
+    standing = decoded[decoded["runtime_state"] == 3]
+    assert standing.size > 500  # records of the second half came after the kill
+    vertical = standing["ft_left_force_n"][:, 2] + standing["ft_right_force_n"][:, 2]
+    assert np.all(vertical[100:] > 400.0)  # the weight stays on the feet: it stands
+    w = standing["imu_quaternion_wxyz"][100:, 0]
+    assert np.all(np.abs(w) > np.cos(0.1 / 2))  # upright within 0.1 rad
