@@ -47,6 +47,7 @@ from sim_bus.plant.frames import (
 )
 
 BASE = -1
+Vector = tuple[float, ...]
 
 
 class RobotBody:
@@ -76,7 +77,14 @@ class RobotBody:
         self.masses_kg = np.array([d[0] for d in dynamics])
         self.local_inertial_pos = [d[3] for d in dynamics]
         self.local_inertial_orn = [d[4] for d in dynamics]
+        self._identity_inertial = [
+            tuple(pos) == (0.0, 0.0, 0.0) and tuple(orn) == (0.0, 0.0, 0.0, 1.0)
+            for pos, orn in zip(self.local_inertial_pos, self.local_inertial_orn, strict=True)
+        ]
         self.total_mass_kg = float(self.masses_kg.sum())
+        #: PyBullet's client id (hot-path calls go to ``pybullet`` directly, without the
+        #: BulletClient wrapper's per-call ``functools.partial``).
+        self.client_id: int = client._client
         self._configure(config)
 
     def _configure(self, config: PlantConfig) -> None:
@@ -154,6 +162,22 @@ class RobotBody:
         if index == BASE:
             return self.client.getBasePositionAndOrientation(self.body_id)[0]
         return self.client.getLinkState(self.body_id, index, computeForwardKinematics=1)[0]
+
+    def frame_state_tuple(self, index: int) -> tuple[Vector, Vector, Vector, Vector]:
+        """:meth:`frame_state` as tuples of floats (hot path). A link whose CoM frame is its
+        link frame (identity local inertial frame, e.g. the IMU) is read in one PyBullet call;
+        the values are those :meth:`frame_state` computes (the offsets it applies are zero)."""
+        if index != BASE and self._identity_inertial[index + 1]:
+            state = pybullet.getLinkState(
+                self.body_id,
+                index,
+                computeLinkVelocity=1,
+                computeForwardKinematics=1,
+                physicsClientId=self.client_id,
+            )
+            return state[0], state[1], state[6], state[7]
+        origin, quaternion, velocity, omega = self.frame_state(index)
+        return tuple(origin), tuple(quaternion), tuple(velocity), tuple(omega)
 
     def frame_state(self, index: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """Link frame origin [m], quaternion, origin velocity [m/s], angular velocity [rad/s]."""

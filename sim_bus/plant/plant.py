@@ -105,6 +105,12 @@ class Plant:
         self._link_names = {index: name for name, index in self.body.link_index.items()}
         self._foot_links = {foot.side: foot.link for foot in self.description.feet}
         self._imu_index = self.body.link_index[self.description.imu.frame]
+        self._ft_joints: dict[str, tuple[int, np.ndarray]] = {}
+        for foot in self.description.feet:
+            sensor = self.description.ft_sensor(foot.ft_sensor)
+            child = self.body.link_index[sensor.frame]
+            com = np.asarray(self.body.local_inertial_pos[child + 1])
+            self._ft_joints[foot.side] = (self.body.joint_index[sensor.joint], com)
         positions = standing_joint_positions(self.description, self.config, self.rng)
         spawn_standing(self.body, self.terrain, self.config, positions)
         self.joint_arrays.torque_command_nm[:] = 0.0
@@ -146,25 +152,31 @@ class Plant:
     def step(self) -> None:
         """Advance one physics step: joint torques (minus friction) and active pushes are
         applied for this step, then the joint state and the IMU are refreshed."""
-        client, body_id = self.client, self.body.body_id
+        body = self.body
+        body_id, client_id = body.body_id, body.client_id
         torques = self.joint_arrays.applied_torques(self.config.coulomb_velocity_scale_rad_s)
-        client.setJointMotorControlArray(
-            body_id, self.body.actuated_indices, pybullet.TORQUE_CONTROL, forces=torques.tolist()
+        pybullet.setJointMotorControlArray(
+            body_id,
+            body.actuated_indices,
+            pybullet.TORQUE_CONTROL,
+            forces=torques.tolist(),
+            physicsClientId=client_id,
         )
         for push in self._pushes:
             if push.start_step <= self._step_count < push.end_step:
-                index = self.body.link_index[push.link]
-                client.applyExternalForce(
+                index = body.link_index[push.link]
+                self.client.applyExternalForce(
                     body_id,
                     index,
                     push.force_in_world_n,
-                    self.body.link_com(index),
+                    body.link_com(index),
                     pybullet.WORLD_FRAME,
                 )
-        client.stepSimulation()
+        pybullet.stepSimulation(physicsClientId=client_id)
         self._step_count += 1
         self._read_joints()
-        self._imu.update(self.body.frame_state(self._imu_index)[2])
+        self._imu_state = body.frame_state_tuple(self._imu_index)
+        self._imu.update(self._imu_state[2])
 
     def push(
         self,
@@ -220,13 +232,16 @@ class Plant:
 
     def _after_state_change(self) -> None:
         self._read_joints()
-        self._imu.reset(self.body.frame_state(self._imu_index)[2])
+        self._imu_state = self.body.frame_state_tuple(self._imu_index)
+        self._imu.reset(self._imu_state[2])
 
     def _read_joints(self) -> None:
-        states = self.client.getJointStates(self.body.body_id, self.body.actuated_indices)
-        for i, state in enumerate(states):
-            self.joint_arrays.position_rad[i] = state[0]
-            self.joint_arrays.velocity_rad_s[i] = state[1]
+        body = self.body
+        states = pybullet.getJointStates(
+            body.body_id, body.actuated_indices, physicsClientId=body.client_id
+        )
+        self.joint_arrays.position_rad[:] = [state[0] for state in states]
+        self.joint_arrays.velocity_rad_s[:] = [state[1] for state in states]
 
     # Frames ------------------------------------------------------------------------------
 
@@ -275,19 +290,21 @@ class Plant:
     def ft_wrench(self, side: str) -> tuple[np.ndarray, np.ndarray]:
         """Ankle F/T of foot ``side``: force [N] and torque [N m] the foot exerts on the leg,
         at the sensor frame origin, in sensor axes (+z up the leg; standing: ~ +m g / 2)."""
-        self._foot_link(side)
-        sensor = self.description.ft_sensor(self.description.foot(side).ft_sensor)
-        joint = self.body.joint_index[sensor.joint]
-        reading = self.client.getJointState(self.body.body_id, joint)[2]
-        child = self.body.link_index[sensor.frame]
+        sensor = self._ft_joints.get(side)
+        if sensor is None:
+            self._foot_link(side)  # raises: no such foot
+            raise SimBusError(f"foot {side!r} has no F/T sensor")
+        joint, com = sensor
+        body = self.body
+        reading = pybullet.getJointState(body.body_id, joint, physicsClientId=body.client_id)[2]
         force, torque = np.empty(3), np.empty(3)
-        com = np.asarray(self.body.local_inertial_pos[child + 1])
         foot_on_leg_wrench(reading, com, force, torque)
         return force, torque
 
     def imu(self) -> ImuReading:
-        """Ideal IMU: angular velocity and specific force in IMU axes, orientation."""
-        _, quaternion, _, omega = self.body.frame_state(self._imu_index)
+        """Ideal IMU: angular velocity and specific force in IMU axes, orientation (the IMU
+        frame's state read at the last step, reset or teleport)."""
+        _, quaternion, _, omega = self._imu_state
         rotation = rotation_from_quaternion(quaternion)
         return self._imu.reading(rotation, omega, quaternion)
 

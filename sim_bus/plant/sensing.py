@@ -21,6 +21,7 @@ IMU, as an accelerometer reads.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -114,37 +115,44 @@ class ImuReading:
 
 
 class ImuDifferentiator:
-    """Keeps the IMU origin's previous world velocity to differentiate it every step."""
+    """Keeps the IMU origin's previous world velocity to differentiate it every step.
+
+    Plain floats (three per vector): the same IEEE operations as the element-wise array
+    arithmetic, without building small arrays every physics step.
+    """
 
     def __init__(self, gravity_m_s2: float, time_step_s: float) -> None:
-        self.gravity_in_world = np.array([0.0, 0.0, -gravity_m_s2])
+        self.gravity_in_world = (0.0, 0.0, -gravity_m_s2)
         self.time_step_s = time_step_s
-        self.previous_velocity = np.zeros(3)
-        self.acceleration_in_world = np.zeros(3)
+        self.previous_velocity: Vector3 = (0.0, 0.0, 0.0)
+        self.acceleration_in_world: Vector3 = (0.0, 0.0, 0.0)
 
-    def reset(self, velocity_in_world_m_s: np.ndarray) -> None:
+    def reset(self, velocity_in_world_m_s: Sequence[float]) -> None:
         """Start from rest-relative state: no acceleration, this velocity as the last one."""
-        self.previous_velocity[:] = velocity_in_world_m_s
-        self.acceleration_in_world[:] = 0.0
+        vx, vy, vz = velocity_in_world_m_s
+        self.previous_velocity = (float(vx), float(vy), float(vz))
+        self.acceleration_in_world = (0.0, 0.0, 0.0)
 
-    def update(self, velocity_in_world_m_s: np.ndarray) -> None:
+    def update(self, velocity_in_world_m_s: Sequence[float]) -> None:
         """One physics step later: a = (v - v_prev) / dt."""
-        np.subtract(velocity_in_world_m_s, self.previous_velocity, out=self.acceleration_in_world)
-        self.acceleration_in_world /= self.time_step_s
-        self.previous_velocity[:] = velocity_in_world_m_s
+        vx, vy, vz = velocity_in_world_m_s
+        px, py, pz = self.previous_velocity
+        dt = self.time_step_s
+        self.acceleration_in_world = ((vx - px) / dt, (vy - py) / dt, (vz - pz) / dt)
+        self.previous_velocity = (float(vx), float(vy), float(vz))
 
     def reading(
         self,
         rotation_imu_to_world: np.ndarray,
-        angular_velocity_in_world: np.ndarray,
-        quaternion_xyzw: np.ndarray,
+        angular_velocity_in_world: Sequence[float],
+        quaternion_xyzw: Sequence[float],
     ) -> ImuReading:
         """The IMU reading for the current state."""
-        specific_force = rotation_imu_to_world.T @ (
-            self.acceleration_in_world - self.gravity_in_world
-        )
+        (ax, ay, az), (gx, gy, gz) = self.acceleration_in_world, self.gravity_in_world
+        transposed = rotation_imu_to_world.T
+        specific_force = transposed @ np.array((ax - gx, ay - gy, az - gz))
         return ImuReading(
-            angular_velocity_in_imu_rad_s=rotation_imu_to_world.T @ angular_velocity_in_world,
+            angular_velocity_in_imu_rad_s=transposed @ np.asarray(angular_velocity_in_world),
             specific_force_in_imu_m_s2=specific_force,
             quaternion_imu_to_world_xyzw=np.array(quaternion_xyzw, dtype=float),
         )

@@ -6,6 +6,8 @@ them through a python-can bus: a ``virtual`` bus in-process, or the
 :class:`~sim_bus.sensors.slcan_server.SlcanPtyServer` for a controller in another process.
 Each frame ID has its own rolling counter. Buffers and ``can.Message`` objects are made once and
 reused: the bus must not keep the message after ``send`` (virtual copies it, SLCAN formats it).
+On a python-can ``virtual`` bus the copies are made without ``deepcopy``
+(:mod:`sim_bus.sensors.sending`).
 """
 
 from __future__ import annotations
@@ -33,6 +35,7 @@ from protocol.can import (
 from sim_bus.sensors.errors import SensorSimError
 from sim_bus.sensors.faults import FaultInjector
 from sim_bus.sensors.noise import FtNoise, ImuNoise, OrientationNoise, VectorNoise
+from sim_bus.sensors.sending import sender_for
 from sim_bus.sensors.truth import ImuTruth, WrenchSource
 
 PHYSICS_RATE_HZ = 1000.0
@@ -94,6 +97,7 @@ class SensorNode(ABC):
         self.faults = faults
         self._streams = tuple(_Stream(layout) for layout in layouts)
         self._bus = bus
+        self._send = sender_for(bus)
         self._decimation = timing.decimation()
         self._phase = timing.phase_ticks
         self._tap = tap
@@ -124,7 +128,7 @@ class SensorNode(ABC):
                 self.saturated_frames += 1
             if self.faults is None or self.faults.apply(aid, data):
                 try:
-                    self._bus.send(stream.message)
+                    self._send(stream.message)
                 except can.CanError as exc:
                     raise SensorSimError(
                         f"{self.name}: cannot send frame 0x{aid:03X}: {exc}"

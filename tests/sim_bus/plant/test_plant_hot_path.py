@@ -1,0 +1,58 @@
+"""The plant's per-step shortcuts give what the general frame computation gives."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sim_bus.errors import SimBusError
+from sim_bus.plant import Plant
+from sim_bus.plant.frames import rotation_from_quaternion
+
+
+def moving(plant: Plant) -> None:
+    """The robot tumbling in the air with every joint moving."""
+    rng = np.random.default_rng(3)
+    positions = np.array(plant.description.standing_positions())
+    tilted = np.array([np.sin(0.2), 0.1, 0.0, np.cos(0.2)])
+    tilted /= np.linalg.norm(tilted)
+    velocities = rng.normal(0.0, 0.5, len(positions))
+    plant.set_configuration(np.array([0.0, 0.0, 3.0]), tilted, positions, velocities)
+    for _ in range(5):
+        plant.step()
+
+
+def test_frame_state_tuples_equal_frame_state() -> None:
+    with Plant() as plant:
+        moving(plant)
+        identity = 0
+        for name, index in plant.body.link_index.items():
+            fast = plant.body.frame_state_tuple(index)
+            general = plant.body.frame_state(index)
+            for got, expected in zip(fast, general, strict=True):
+                assert np.array_equal(np.asarray(got), expected), name
+            identity += plant.body._identity_inertial[index + 1]
+        assert identity > 0  # the IMU link, among others, takes the one-call path
+
+
+def test_imu_reading_is_the_frame_state_after_the_step() -> None:
+    with Plant() as plant:
+        moving(plant)
+        index = plant.body.link_index[plant.description.imu.frame]
+        before = plant.body.frame_state(index)[2]
+        plant.step()
+        _, quaternion, velocity, omega = plant.body.frame_state(index)
+        reading = plant.imu()
+        rotation = rotation_from_quaternion(quaternion)
+        gravity = np.array([0.0, 0.0, -plant.config.gravity_m_s2])
+        acceleration = (velocity - before) / plant.config.time_step_s
+        assert np.array_equal(reading.angular_velocity_in_imu_rad_s, rotation.T @ omega)
+        assert np.array_equal(
+            reading.specific_force_in_imu_m_s2, rotation.T @ (acceleration - gravity)
+        )
+        assert np.array_equal(reading.quaternion_imu_to_world_xyzw, quaternion)
+
+
+def test_ft_wrench_of_an_unknown_foot_names_the_feet() -> None:
+    with Plant() as plant, pytest.raises(SimBusError, match=r"middle.*left"):
+        plant.ft_wrench("middle")
