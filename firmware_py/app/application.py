@@ -182,7 +182,7 @@ class Application:
         spec = parse_bus_spec(self.backend.can_spec, config.run.can_bitrate_bps)
         self.sensors = CanSensorReader(open_sensor_bus(spec), config.sensors, owns_bus=True)
         assert self.safety is not None and self.sequencer is not None
-        tail = CycleTail(self.records, self.stats, self.sequencer)
+        tail = CycleTail(self.records, self.stats, self.sequencer, bus)
         self.executive = Executive(
             self.clock,
             bus,

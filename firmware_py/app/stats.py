@@ -24,20 +24,24 @@ class CycleStats:
         self.period_error_ns = np.zeros(capacity, dtype=np.int64)
         self.compute_ns = np.zeros(capacity, dtype=np.int64)
         self.round_trip_ns = np.zeros((capacity, chain_count), dtype=np.int64)
+        self.bus_read_ns = np.zeros(capacity, dtype=np.int64)
         self.count = 0
         self.overruns = 0
         self.skipped_periods = 0
         self.first_wake_ns = 0
         self.last_wake_ns = 0
 
-    def record(self, timing: CycleTiming, chains: ChainStatus, compute_ns: int) -> None:
-        """Keep this cycle's figures (no allocation)."""
+    def record(
+        self, timing: CycleTiming, chains: ChainStatus, compute_ns: int, bus_read_ns: int = 0
+    ) -> None:
+        """Keep this cycle's figures (no allocation); ``bus_read_ns``: the cycle's bus read."""
         i = self.count % self.capacity
         if self.count == 0:
             self.first_wake_ns = timing.wake_ns
         self.period_error_ns[i] = timing.period_ns - self.period_ns
         self.compute_ns[i] = compute_ns
         self.round_trip_ns[i] = chains.round_trip_ns
+        self.bus_read_ns[i] = bus_read_ns
         self.count += 1
         self.overruns = timing.overruns
         self.skipped_periods = timing.skipped_total
@@ -63,6 +67,10 @@ class CycleStats:
     def compute_us(self) -> tuple[float, float, float]:
         """p50, p99 and max of wake-to-bus-write compute time [us]."""
         return self._percentiles_us(self.compute_ns[: self.kept])
+
+    def bus_read_us(self) -> tuple[float, float, float]:
+        """p50, p99 and max of the cycle's bus read stage [us]."""
+        return self._percentiles_us(self.bus_read_ns[: self.kept])
 
     def round_trip_us(self, chain: int) -> tuple[float, float, float]:
         """p50, p99 and max of chain ``chain``'s Sync Read round trip [us]."""

@@ -113,6 +113,8 @@ def summarize(app: Application) -> RunSummary:
         skipped_periods=stats.skipped_periods,
         period_error_us=stats.period_error_us(),
         compute_us=stats.compute_us(),
+        bus_read_us=stats.bus_read_us(),
+        request_ahead=bool(bus is not None and bus.request_ahead),
         chains=tuple(chains),
         motor_problems=_motor_problems(app),
         sensor_problems=_sensor_problems(app),

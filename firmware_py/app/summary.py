@@ -37,6 +37,8 @@ class RunSummary:
     skipped_periods: int
     period_error_us: tuple[float, float, float]
     compute_us: tuple[float, float, float]
+    bus_read_us: tuple[float, float, float]
+    request_ahead: bool
     chains: tuple[ChainSummary, ...]
     motor_problems: tuple[str, ...]
     sensor_problems: tuple[str, ...]
@@ -61,7 +63,8 @@ class RunSummary:
 
     def text(self) -> str:
         """The human report, one fact per line."""
-        p, c = self.period_error_us, self.compute_us
+        p, c, b = self.period_error_us, self.compute_us, self.bus_read_us
+        ahead = self.request_ahead
         lines = [
             f"strider run ({self.backend}, {self.time_base} time"
             f"{', read-only' if self.read_only else ''}): {self.cycles} cycles in "
@@ -71,11 +74,13 @@ class RunSummary:
             f"  period error: p50 {p[0]:.1f} us, p99 {p[1]:.1f} us, max {p[2]:.1f} us",
             f"  compute (wake to telemetry): p50 {c[0]:.1f} us, p99 {c[1]:.1f} us, "
             f"max {c[2]:.1f} us",
+            f"  bus read stage: p50 {b[0]:.1f} us, p99 {b[1]:.1f} us, max {b[2]:.1f} us"
+            + (" (requests sent ahead, at the end of the previous cycle)" if ahead else ""),
         ]
         for ch in self.chains:
             r = ch.round_trip_us
             lines.append(
-                f"  chain {ch.name}: round trip p50 {r[0]:.1f} us, p99 {r[1]:.1f} us, "
+                f"  chain {ch.name}: request to replies p50 {r[0]:.1f} us, p99 {r[1]:.1f} us, "
                 f"max {r[2]:.1f} us; errors {ch.errors}, timeouts {ch.timeouts}, alerts "
                 f"{ch.alerts} (timeout {ch.read_timeout_s * 1e3:.2f} ms at {ch.baud_bps} bit/s)"
             )
@@ -109,6 +114,10 @@ class RunSummary:
             "compute_p50_us": self.compute_us[0],
             "compute_p99_us": self.compute_us[1],
             "compute_max_us": self.compute_us[2],
+            "bus_read_p50_us": self.bus_read_us[0],
+            "bus_read_p99_us": self.bus_read_us[1],
+            "bus_read_max_us": self.bus_read_us[2],
+            "request_ahead": self.request_ahead,
             "bus_errors": self.bus_errors,
             "bus_timeouts": self.bus_timeouts,
         }

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from firmware_py.app.sequencer import Sequencer
 from firmware_py.app.stats import CycleStats
+from firmware_py.busmaster import DxlBusMaster
 from firmware_py.runtime.clock import CycleTiming
 from firmware_py.runtime.safety import Safety
 from firmware_py.runtime.state import JointCommand, RobotState
@@ -19,10 +20,17 @@ from firmware_py.telemetry.writer import RingTelemetry
 class CycleTail:
     """Records, figures, sequence (see the module docstring)."""
 
-    def __init__(self, records: RingTelemetry, stats: CycleStats, sequencer: Sequencer) -> None:
+    def __init__(
+        self,
+        records: RingTelemetry,
+        stats: CycleStats,
+        sequencer: Sequencer,
+        bus: DxlBusMaster | None = None,
+    ) -> None:
         self.records = records
         self.stats = stats
         self.sequencer = sequencer
+        self.bus = bus
 
     def publish(
         self,
@@ -33,5 +41,6 @@ class CycleTail:
         compute_ns: int,
     ) -> None:
         self.records.publish(state, command, timing, safety, compute_ns)
-        self.stats.record(timing, state.chains, compute_ns)
+        bus = self.bus
+        self.stats.record(timing, state.chains, compute_ns, bus.read_ns if bus is not None else 0)
         self.sequencer.step(state, timing)

@@ -134,10 +134,10 @@ class ChainMaster:
                 pos += nominal
         return min(pos - got, self._max_stuffing)
 
-    def _read_replies(self) -> int:
+    def _read_replies(self, timeout_s: float) -> int:
         """Read and decode the replies; returns the number of fresh motors."""
         size = self.reply_size
-        got = self.transport.read_into(self._first_read, size, self.read_timeout_s)
+        got = self.transport.read_into(self._first_read, size, timeout_s)
         fresh = self.decoder.decode(self._rx, got)
         wanted = size
         n = len(self.layout.motors)
@@ -151,9 +151,14 @@ class ChainMaster:
             fresh = self.decoder.decode(self._rx, got)
         return fresh
 
-    def receive(self) -> None:
-        """Read this chain's replies into the frame; this cycle's counts (module docstring)."""
-        fresh = self._read_replies()
+    def receive(self, timeout_s: float | None = None) -> None:
+        """Read this chain's replies into the frame; this cycle's counts (module docstring).
+
+        ``timeout_s`` [s] caps the wait (the master's deadline shared by all chains); the
+        chain's own :attr:`read_timeout_s` otherwise.
+        """
+        limit = self.read_timeout_s if timeout_s is None else min(timeout_s, self.read_timeout_s)
+        fresh = self._read_replies(limit)
         status = self.decoder.status
         n = status.shape[0]
         if fresh == n:

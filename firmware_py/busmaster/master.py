@@ -8,7 +8,8 @@
   chain, else builds the per-chain cycle (:class:`~firmware_py.busmaster.chain.ChainMaster`)
   with timeouts from the wire-time model at the rate and return delays read back;
 * :meth:`DxlBusMaster.read` — every chain's Sync Read request goes out first, then the
-  replies are collected chain by chain (the chains' waits overlap); with ``request_ahead``
+  replies are collected chain by chain (the chains' waits overlap: they share one deadline,
+  the longest chain's timeout from the start of the collection); with ``request_ahead``
   the requests already went out at the end of the previous cycle and only the replies are
   collected (the round trip then spans the wait between the two cycles);
 * :meth:`DxlBusMaster.write` — the command by its mode (never a motor write when read-only),
@@ -75,6 +76,9 @@ class DxlBusMaster:
         self.read_only = read_only
         self.request_ahead = bool(self.config.request_ahead)
         self._requested = False
+        self._read_window_ns = 0
+        #: Time the last :meth:`read` took [ns] (the cycle's wait for the buses).
+        self.read_ns = 0
         self._now_ns = now_ns
         self.chains: tuple[ChainMaster, ...] = ()
         self.frame: JointFrame | None = None
@@ -112,6 +116,8 @@ class DxlBusMaster:
                 self.temperature_degc[motor.joint_index] = fact.temperature_degc[motor.dxl_id]
         self.chains = tuple(chains)
         self.frame = frame
+        # One deadline for all chains' replies: the longest chain's timeout from the first read.
+        self._read_window_ns = round(max(c.read_timeout_s for c in chains) * 1e9)
         where = {m.joint_index: (c, k) for c in chains for k, m in enumerate(c.layout.motors)}
         self._joint_chain = tuple(where[j] for j in range(self.joint_count))
         return StartupReport(
@@ -144,8 +150,11 @@ class DxlBusMaster:
             for chain in self.chains:
                 chain.send_request()
         self._requested = False
+        now = self._now_ns
+        start_ns = now()
+        deadline_ns = start_ns + self._read_window_ns
         for k, chain in enumerate(self.chains):
-            chain.receive()
+            chain.receive(max(0, deadline_ns - now()) * 1e-9)
             chains.round_trip_ns[k] = chain.round_trip_ns
             if chain.errors:
                 chains.errors[k] += chain.errors
@@ -161,6 +170,7 @@ class DxlBusMaster:
                 status = chain.read_hardware_error(motor)
                 frame.set_hardware_error(joint, status, status != ALERT_UNREAD)
         np.copyto(joints.error_flags, frame.hardware_error_status)
+        self.read_ns = now() - start_ns
 
     def write(self, command: JointCommand, cycle: int) -> None:
         """Send ``command`` to every chain by its mode (never when read-only); then, with

@@ -141,7 +141,7 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
     print(err)
     assert runner.returncode == 0, err
     summary = json.loads(out)
-    assert "deadline misses" in err and "round trip p50" in err  # the printed summary
+    assert "deadline misses" in err and "request to replies p50" in err  # the printed summary
     assert "STAND@" in summary["safety_transitions"] and summary["final_state"] == "OFF"
     assert not summary["fault"], summary["fault"]
     schema = TelemetrySchema()

@@ -5,6 +5,8 @@ start-up; and the determinism of the telemetry for one seed."""
 from __future__ import annotations
 
 import dataclasses
+import os
+import signal
 
 import numpy as np
 import pytest
@@ -136,3 +138,20 @@ def test_two_runs_with_one_seed_give_byte_identical_telemetry() -> None:
     assert len(first) == len(second) > 200
     assert b"".join(first) == b"".join(second)
     assert b"".join(first) != b"".join(other)  # the seed matters: noise, faults, plant
+
+
+@pytest.mark.parametrize("signum", [signal.SIGINT, signal.SIGTERM])
+def test_sigint_and_sigterm_are_an_operator_stop_damping_then_torque_off(signum: int) -> None:
+    actions = {FAULT_CYCLE: lambda sim: os.kill(os.getpid(), signum)}
+    run, summary, records = run_with(actions, duration_s=5.0)
+    try:
+        safe = int(np.argmax(records["runtime_state"] == RuntimeState.SAFE))
+        assert FAULT_CYCLE <= safe <= FAULT_CYCLE + 1
+        assert "SAFE@" in " ".join(summary.transitions)
+        assert any("(OPERATOR_STOP)" in t for t in summary.transitions)
+        assert summary.final_state == "OFF" and not summary.fault
+        assert records.shape[0] == safe + 21  # 20 damping cycles, then the torque-off cycle
+        assert not any(d.torque_on for d in run.sim.devices.values())
+        assert signal.getsignal(signum) is signal.default_int_handler or signum != signal.SIGINT
+    finally:
+        run.close()

@@ -172,3 +172,47 @@ def test_read_timeout_is_the_wire_time_model() -> None:
         expected = (request + replies) * 10 / 3_000_000 + n * (20e-6 + 30e-6) + 1e-3
         assert chain.baud_bps == 3_000_000  # read from the motors' Baud Rate register
         assert chain.read_timeout_s == pytest.approx(expected)
+
+
+class RecordingTransport:
+    """Passes everything on; keeps the timeout of every read."""
+
+    def __init__(self, inner) -> None:
+        self.inner = inner
+        self.timeouts: list[float] = []
+
+    def write(self, data) -> None:
+        self.inner.write(data)
+
+    def read_into(self, buffer, min_size: int, timeout_s: float) -> int:
+        self.timeouts.append(timeout_s)
+        return self.inner.read_into(buffer, min_size, timeout_s)
+
+    def flush_input(self) -> None:
+        self.inner.flush_input()
+
+    def close(self) -> None:
+        self.inner.close()
+
+
+def test_the_chains_share_one_read_deadline() -> None:
+    """Chain 2 and 3 only get what is left of the first chain's window, not a window each."""
+    robot = EmulatedRobot(held=True)
+    wires = [RecordingTransport(t) for t in robot.transports]
+    clock = {"ns": 0}
+
+    def now_ns() -> int:
+        clock["ns"] += 500_000  # every look at the clock: 0.5 ms later
+        return clock["ns"]
+
+    bus = DxlBusMaster(robot.description, wires, now_ns)
+    bus.start()
+    for wire in wires:
+        wire.timeouts.clear()
+    state = RobotState.create(20, 3)
+    bus.read(state.joints, state.chains, 0)
+    window = max(c.read_timeout_s for c in bus.chains)
+    first, second, third = (wire.timeouts[0] for wire in wires)
+    assert first == pytest.approx(min(window - 0.0005, bus.chains[0].read_timeout_s))
+    assert second < first and third < second
+    assert third == pytest.approx(window - 5 * 0.0005)  # 5 clock reads after the deadline
