@@ -25,6 +25,8 @@ from host.zenoh_session import DEFAULT_ENDPOINT
 
 DESCRIPTION_RETRY_S = 0.5
 """How often the schema description is asked for until the robot answers [s]."""
+DESCRIPTION_LATE_ASKS = 2
+"""Tries left once records flow (their headers then describe the layout)."""
 
 
 @dataclass(frozen=True)
@@ -92,18 +94,66 @@ def _metadata(options: RecordOptions, where: str) -> dict[str, dict[str, str]]:
     return out
 
 
-def _bound_reached(options: RecordOptions, writer: TelemetryMcapWriter, now: float,
-                   start: float, first: float | None, last: float | None) -> str:
-    """Which bound stops the recording now ("" if none)."""
-    if options.max_records is not None and writer.written >= options.max_records:
-        return "count"
-    if first is None:
-        return "wait" if options.wait_s is not None and now - start >= options.wait_s else ""
-    if options.duration_s is not None and now - first >= options.duration_s:
-        return "duration"
-    if options.idle_s is not None and last is not None and now - last >= options.idle_s:
-        return "idle"
-    return ""
+class _Loop:
+    """One recording: the subscriber, the writer, and when the records came [monotonic s]."""
+
+    def __init__(self, options: RecordOptions, sub: TelemetrySubscriber,
+                 writer: TelemetryMcapWriter, progress: Progress) -> None:  # fmt: skip
+        self.options, self.sub, self.writer, self.progress = options, sub, writer, progress
+        self.start = time.monotonic()
+        self.first: float | None = None
+        self.last: float | None = None
+        self.description: bytes | None = None
+        self._asked = -DESCRIPTION_RETRY_S
+        self._late_asks = 0
+
+    def ask_description(self) -> bool:
+        """Ask the robot for its schema description now and then; True once it answered.
+
+        Once records flow, only two more tries: the records' headers describe them too.
+        """
+        now = time.monotonic()
+        if self.description is not None:
+            return True
+        if now - self._asked < DESCRIPTION_RETRY_S or self._late_asks >= DESCRIPTION_LATE_ASKS:
+            return False
+        self._asked = now
+        self._late_asks += self.first is not None
+        self.description = self.sub.fetch_description(timeout_s=0.25)
+        return self.description is not None
+
+    def write_queued(self, limit: int | None) -> int:
+        """Write up to ``limit`` queued records (all if None); how many were written."""
+        batch = self.sub.poll(limit)
+        for schema, data in batch:
+            self.writer.write(schema, data, self.description)
+            # Hand the GIL over: Zenoh's callback thread needs it to deliver each sample, and
+            # a busy writer would otherwise hold it for a whole switch interval (5 ms).
+            time.sleep(0)
+        self.progress.written = self.writer.written
+        if batch:
+            self.last = time.monotonic()
+            self.first = self.last if self.first is None else self.first
+        return len(batch)
+
+    def remaining(self) -> int | None:
+        """Records still to write under ``max_records`` (None: no such bound)."""
+        if self.options.max_records is None:
+            return None
+        return self.options.max_records - self.writer.written
+
+    def bound_reached(self) -> str:
+        """Which bound stops the recording now ("" if none)."""
+        o, now = self.options, time.monotonic()
+        if o.max_records is not None and self.writer.written >= o.max_records:
+            return "count"
+        if self.first is None:
+            return "wait" if o.wait_s is not None and now - self.start >= o.wait_s else ""
+        if o.duration_s is not None and now - self.first >= o.duration_s:
+            return "duration"
+        if o.idle_s is not None and self.last is not None and now - self.last >= o.idle_s:
+            return "idle"
+        return ""
 
 
 def record(
@@ -119,57 +169,32 @@ def record(
     (if given) follows the records written.
     """
     stop = stop or threading.Event()
-    progress = progress or RecorderProgress()
-    start = time.monotonic()
-    first = last = None
-    description: bytes | None = None
-    asked = -DESCRIPTION_RETRY_S
+    ready = ready or threading.Event()
     stopped_by, shown = "", ""
     with TelemetrySubscriber(options.robot, options.connect, options.listen,
                              options.capacity) as sub:  # fmt: skip
         writer = TelemetryMcapWriter(options.path, sub.key, _metadata(options, sub.where))
+        loop = _Loop(options, sub, writer, progress or RecorderProgress())
         try:
             while not stopped_by:
-                now = time.monotonic()
-                if description is None and now - asked >= DESCRIPTION_RETRY_S:
-                    asked = now
-                    description = sub.fetch_description(timeout_s=0.25)
-                    if description is not None and ready is not None:
-                        ready.set()
-                limit = None
-                if options.max_records is not None:
-                    limit = options.max_records - writer.written
-                batch = sub.poll(limit)
-                for schema, data in batch:
-                    writer.write(schema, data, description)
-                    # Hand the GIL over: Zenoh's callback thread waits for it to deliver each
-                    # sample, and a busy writer would otherwise hold it for a whole switch
-                    # interval (5 ms) per sample.
-                    time.sleep(0)
-                progress.written = writer.written
-                now = time.monotonic()
-                if batch:
-                    first = now if first is None else first
-                    last = now
-                    if ready is not None:
-                        ready.set()
+                if loop.ask_description():
+                    ready.set()
+                written = loop.write_queued(loop.remaining())
+                if written:
+                    ready.set()
                 status = sub.status()
                 if notify is not None and status != shown:
                     notify(status)
                 shown = status
-                stopped_by = "stop" if stop.is_set() else _bound_reached(
-                    options, writer, now, start, first, last
-                )
-                if not batch and not stopped_by:
+                stopped_by = "stop" if stop.is_set() else loop.bound_reached()
+                if not written and not stopped_by:
                     stop.wait(options.poll_interval_s)
             if stopped_by != "count":  # what arrived before the stop is kept
-                for schema, data in sub.poll():
-                    writer.write(schema, data, description)
-                progress.written = writer.written
+                loop.write_queued(None)
             stats = sub.stats()
         finally:
             size = writer.close({"stopped_by": stopped_by or "error"})
-    return _report(options, writer, stats, size, time.monotonic() - start, stopped_by)
+    return _report(options, writer, stats, size, time.monotonic() - loop.start, stopped_by)
 
 
 def _report(options: RecordOptions, writer: TelemetryMcapWriter, stats: StreamStats, size: int,

@@ -119,3 +119,30 @@ def test_live_plot_keeps_a_bounded_window_and_draws_footholds() -> None:
 def test_once_and_plot_do_not_go_together(capsys: pytest.CaptureFixture[str]) -> None:
     assert cli.main(["monitor", "--once", "--plot"]) == 2
     assert "--once and --plot" in capsys.readouterr().err
+
+
+def test_the_live_plots_run_beside_the_dashboard(monkeypatch: pytest.MonkeyPatch) -> None:
+    import matplotlib.pyplot as plt
+
+    monkeypatch.setattr(plt, "show", lambda **kwargs: None)  # no window in the test
+    previous = plt.get_backend()
+    plt.switch_backend("Agg")
+    port, stop = free_port(), threading.Event()
+    console = Console(file=io.StringIO(), width=120, force_terminal=False, color_system=None)
+    try:
+        with FakeRobot(port) as robot:
+            feeder = feed(robot, walk_records(4000), stop)
+            try:
+                options = MonitorOptions(connect=(endpoint(port),), duration_s=3.0, plot=True)
+                assert monitor_live(options, console) == 0
+            finally:
+                stop.set()
+                feeder.join()
+        figure = plt.gcf()
+        lines = [line for ax in figure.axes for line in ax.get_lines()]
+        assert lines and max(len(line.get_xdata()) for line in lines) > 0
+    finally:
+        plt.ioff()  # the monitor turned interactive mode on
+        plt.close("all")
+        plt.switch_backend(previous)
+    assert "right_hip_yaw" in console.file.getvalue()

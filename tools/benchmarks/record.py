@@ -9,10 +9,11 @@ desk: the host recorder (:func:`host.recorder.record`) records it into an MCAP f
   ``minutes`` of real time;
 - fast: the same number of records as fast as the recorder keeps up: the robot stays at most
   ``window`` records ahead of what the recorder has written (a shared counter). The runtime's
-  publisher (``CongestionControl.DROP``, made for 200 Hz) was measured here to drop records on
-  the wire when bursts of 16 or more go out back to back, which would measure the
-  transport, not the recorder; so this mode publishes with ``CongestionControl.BLOCK`` (as
-  ``strider replay`` does) from the same key and schema queryable.
+  publisher (``CongestionControl.DROP``, express, made for 200 Hz) was measured here to drop
+  records on the wire when a backlog goes out back to back (bursts of 16 every 2 ms: ~1 %
+  lost; a paced run whose publisher stalled for 165 ms lost that backlog of 33), which would
+  measure the transport, not the recorder; so this mode publishes with
+  ``CongestionControl.BLOCK`` (as ``strider replay`` does), same key and schema queryable.
 
 Reported: records published and written, records lost (published but never in the file; the
 goal is 0) with the host queue's drops and the cycles never received, file size and size per
