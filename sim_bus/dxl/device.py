@@ -103,6 +103,8 @@ class Device:
         self.backup_supported = self.config.backup(family)
         self._step_ns = round(1e9 / self.config.control_rate_hz)
         self._step_s = self._step_ns * 1e-9
+        # advance(dt) with this dt and nothing pending is exactly one step (the lockstep case)
+        self._one_step_s = self._step_s if round(self._step_s * 1e9) == self._step_ns else -1.0
         self._advance_ns: tuple[float, int] = (0.0, 0)  # last dt_s and its ns (advance)
         memory = self.memory
         self._at = tuple(
@@ -180,17 +182,18 @@ class Device:
     # --- time ---------------------------------------------------------------------------
     def advance(self, dt_s: float) -> None:
         """Run the motor (and its own joint) for ``dt_s`` [s] in whole control steps."""
-        last_s, last_ns = self._advance_ns
-        if dt_s != last_s:
-            last_ns = round(dt_s * 1e9)
-            self._advance_ns = (dt_s, last_ns)
-        steps, self._pending_ns = divmod(self._pending_ns + last_ns, self._step_ns)
-        dt = self._step_s
-        motor, data, hes_at = self.motor, self.memory.data, self._at[0]
+        if dt_s == self._one_step_s and not self._pending_ns:
+            steps = 1  # the lockstep case: one control step per call
+        else:
+            last_s, last_ns = self._advance_ns
+            if dt_s != last_s:
+                last_ns = round(dt_s * 1e9)
+                self._advance_ns = (dt_s, last_ns)
+            steps, self._pending_ns = divmod(self._pending_ns + last_ns, self._step_ns)
+        dt, motor = self._step_s, self.motor
         for _ in range(steps):
-            motor.step(dt)
-            detected = motor.detected_errors
-            if detected and detected & ~data[hes_at]:
+            detected = motor.step(dt)
+            if detected and detected & ~self.memory.data[self._at[0]]:
                 self.raise_hardware_error(detected)
 
     def raise_hardware_error(self, bits: int) -> None:

@@ -32,13 +32,12 @@ from sim_bus.dxl.config import DeviceConfig
 from sim_bus.dxl.errors import DxlSimError
 from sim_bus.dxl.memory import ControlMemory
 from sim_bus.dxl.profile import profile_step
+from sim_bus.dxl.thermal import Thermal
 from sim_bus.joint import Joint
 
 #: Present registers every model has, in the order :meth:`MotorModel.refresh` computes them.
 PRESENT_BASE = ("present_position", "present_velocity", "present_current")
 PRESENT_BASE += ("present_input_voltage", "present_temperature", "moving")
-BIT_INPUT_VOLTAGE = 0x01
-BIT_OVERHEATING = 0x04
 _INF = math.inf
 
 
@@ -89,13 +88,36 @@ class MotorModel:
         self._torque_per_a = self.kt * config.gear_efficiency
         self._loader = self._loaders()
         self.current_a = 0.0
-        self.temperature_c = config.ambient_temperature_c
-        self.voltage_v = config.supply_voltage_v
+        self.thermal = Thermal(config)
+        self._held_torque = 0.0  # the joint torque of held steps (see step)
         self.turn_offset_ticks = 0
-        self.time_s = 0.0
-        self.detected_errors = 0
         self.reset_loops()
         self._version = -1
+
+    # --- electrical and thermal state (sim_bus.dxl.thermal) -----------------------------
+    @property
+    def temperature_c(self) -> float:
+        return self.thermal.temperature_c
+
+    @temperature_c.setter
+    def temperature_c(self, value: float) -> None:
+        self.thermal.temperature_c = value
+
+    @property
+    def time_s(self) -> float:
+        return self.thermal.time_s
+
+    @time_s.setter
+    def time_s(self, value: float) -> None:
+        self.thermal.time_s = value
+
+    @property
+    def voltage_v(self) -> float:
+        return self.thermal.voltage_v
+
+    @property
+    def detected_errors(self) -> int:
+        return self.thermal.detected_errors
 
     @staticmethod
     def _present_names(memory: ControlMemory) -> list[str]:
@@ -149,6 +171,7 @@ class MotorModel:
             return  # already behind: everything is re-read at the next use
         load = self._loader.get(name)
         if load is not None:
+            self.thermal.release()  # the held steps ran with the old parameters
             load()
         self._version = self.mem.version
 
@@ -213,11 +236,24 @@ class MotorModel:
         self.moving_threshold = get("moving_threshold")
 
     # --- one control step ------------------------------------------------------------
-    def step(self, dt_s: float) -> None:
-        """Advance the loops, the joint (if owned) and the thermal model by ``dt_s`` [s]."""
+    def step(self, dt_s: float) -> int:
+        """Advance the loops, the joint (if owned) and the thermal model by ``dt_s`` [s];
+        the hardware error bits detected (overheating, input voltage).
+
+        A step at a constant current that cannot detect anything (see
+        :mod:`sim_bus.dxl.thermal`) only applies the same joint torque again and is counted.
+        """
+        thermal = self.thermal
         if self._version != self.mem.version:
+            thermal.release()
             self._load()
             self._version = self.mem.version
+        elif dt_s == thermal.held_dt_s:
+            self.joint.apply_torque(self._held_torque)
+            thermal.held_steps += 1
+            return 0
+        elif thermal.held_dt_s:
+            thermal.release()
         if not self.torque_on:
             current = 0.0
             self.reset_loops()
@@ -230,11 +266,15 @@ class MotorModel:
         else:
             current = self._velocity_loop(self._position_loop(dt_s), dt_s)
         self.current_a = current
-        self.joint.apply_torque(self._torque_per_a * current)
+        torque = self._torque_per_a * current
+        self.joint.apply_torque(torque)
         if self.owns_joint:
             self.joint.step(dt_s)  # type: ignore[attr-defined]
-        self._thermal(dt_s)
-        self.time_s += dt_s
+        errors = thermal.step(current, dt_s, self.temp_limit, self.volt_range)
+        held = self.torque_on and self.mode in (0, 16) and not self.owns_joint
+        if held and thermal.hold(current, dt_s, self.temp_limit):
+            self._held_torque = torque
+        return errors
 
     def _position_loop(self, dt_s: float) -> float:
         self.ref_rad, self.ref_rad_s, self.profiling = profile_step(
@@ -252,17 +292,6 @@ class MotorModel:
             self.int_velocity += error * dt_s  # anti-windup: integrate only when unsaturated
             return current
         return _clamp(self.kvp * error + self.kvi * self.int_velocity, self.i_cap)
-
-    def _thermal(self, dt_s: float) -> None:
-        cfg = self.config
-        steady = cfg.ambient_temperature_c + cfg.heating_c_per_a2 * self.current_a**2
-        self.temperature_c += dt_s / cfg.thermal_time_constant_s * (steady - self.temperature_c)
-        self.voltage_v = cfg.supply_voltage_v - cfg.supply_resistance_ohm * abs(self.current_a)
-        errors = BIT_OVERHEATING if self.temperature_c > self.temp_limit else 0
-        low, high = self.volt_range
-        if not low <= self.voltage_v <= high:
-            errors |= BIT_INPUT_VOLTAGE
-        self.detected_errors = errors
 
     # --- registers ----------------------------------------------------------------------
     def position_ticks(self) -> int:
@@ -285,8 +314,11 @@ class MotorModel:
     def refresh(self) -> None:
         """Write the present registers into the table (before a read)."""
         if self._version != self.mem.version:
+            self.thermal.release()
             self._load()
             self._version = self.mem.version
+        thermal = self.thermal
+        thermal.settle()
         cfg, rng, joint = self.config, self.rng, self.joint
         velocity = round(joint.velocity() / self.v_scale)
         moving = abs(velocity) > self.moving_threshold or self.profiling
@@ -297,8 +329,9 @@ class MotorModel:
         position = round(joint.position() / self.tick_rad)
         position += homing_unpack(data, homing_at)[0] - self.turn_offset_ticks
         current = round((self.current_a + noise_a) / self.i_scale)
-        volts = round((self.voltage_v + noise_v) * 10.0)
-        values = (position, velocity, current, volts, round(self.temperature_c), int(moving))
+        volts = round((thermal.voltage_v + noise_v) * 10.0)
+        temperature = round(thermal._temperature_c)
+        values = (position, velocity, current, volts, temperature, int(moving))
         for (pack, address, low, high), value in zip(self._present_base, values, strict=True):
             pack(data, address, value if low <= value <= high else (low if value < low else high))
         if self._present:
