@@ -1,4 +1,6 @@
-"""Shared helpers of the host tests: free loopback ports, a fake robot, bounded waits.
+"""Shared helpers of the host tests: free loopback ports, a fake robot, bounded waits, and
+the dashboard snapshot (regenerate it after an intended change with
+``STRIDER_UPDATE_SNAPSHOTS=1``).
 
 The fake robot is the runtime's real :class:`TelemetryPublisher` fed with synthetic records
 (:class:`host.synthetic.SyntheticWalk`), listening on ``tcp/127.0.0.1:<free port>`` with
@@ -7,12 +9,18 @@ scouting off. Every wait is bounded in time and count.
 
 from __future__ import annotations
 
+import os
 import socket
 import time
 from collections.abc import Callable, Iterable
+from pathlib import Path
 
 from firmware_py.telemetry.publisher import TelemetryPublisher
 from firmware_py.telemetry.ring import DropPolicy, Ring
+from host.dashboard import dashboard_text
+from host.mcap_writer import TelemetryMcapWriter
+from host.recording import load_recording
+from host.stream import RecordChecker, StreamStats
 from host.synthetic import SyntheticWalk, SyntheticWalkConfig
 from protocol.telemetry import TelemetrySchema
 
@@ -100,3 +108,37 @@ def walk_records(count: int, config: SyntheticWalkConfig | None = None,
                  start: int = 0) -> list[bytes]:  # fmt: skip
     """``count`` records of the synthetic walk."""
     return list(SyntheticWalk(config).records(count, start))
+
+
+SNAPSHOT = Path(__file__).parent / "snapshots" / "dashboard_walk.txt"
+STATS = StreamStats(received=SNAPSHOT_CYCLE + 1, accepted=SNAPSHOT_CYCLE + 1, rate_hz=200.0,
+                    status="receiving strider/strider/telemetry from tcp/127.0.0.1:7447")
+
+
+def snapshot_text(record: dict) -> str:
+    """The dashboard of ``record`` with fixed stream stats, as the snapshot has it."""
+    return dashboard_text(record, STATS, width=120)
+
+
+def joint_cells(text: str, name: str) -> list[str]:
+    """The cells of joint ``name``'s row: #, joint, id, chain, position, velocity, current..."""
+    return next(line.split() for line in text.splitlines() if f" {name} " in line)
+
+
+def check_snapshot(text: str) -> None:
+    """``text`` equals the snapshot (rewritten first with ``STRIDER_UPDATE_SNAPSHOTS=1``)."""
+    if os.environ.get("STRIDER_UPDATE_SNAPSHOTS") == "1":
+        SNAPSHOT.write_text(text, encoding="utf-8")
+    assert text == SNAPSHOT.read_text(encoding="utf-8")
+
+
+def recorded(tmp_path: Path, count: int) -> list[bytes]:
+    """The synthetic walk written by the recorder's MCAP writer, read back."""
+    path = tmp_path / "walk.mcap"
+    writer = TelemetryMcapWriter(path, "strider/strider/telemetry", {})
+    checker = RecordChecker(writer.key)
+    for data in walk_records(count, SNAPSHOT_CONFIG):
+        schema, _ = checker.check(data)
+        writer.write(schema, data)
+    writer.close({})
+    return load_recording(path).raw

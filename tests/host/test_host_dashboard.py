@@ -5,48 +5,22 @@ Regenerate the snapshot after an intended change with ``STRIDER_UPDATE_SNAPSHOTS
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
-from host_fakes import SNAPSHOT_CONFIG, SNAPSHOT_CYCLE, walk_records
+from host_fakes import (
+    SNAPSHOT_CYCLE,
+    STATS,
+    check_snapshot,
+    joint_cells,
+    recorded,
+    snapshot_text,
+    walk_records,
+)
 
 from host.dashboard import dashboard_text
 from host.labels import generic_labels, robot_labels
-from host.mcap_writer import TelemetryMcapWriter
-from host.recording import load_recording
-from host.stream import RecordChecker, StreamStats
+from host.stream import StreamStats
 from protocol.telemetry import RuntimeState, TelemetryRecord, TelemetrySchema, decode
-
-SNAPSHOT = Path(__file__).parent / "snapshots" / "dashboard_walk.txt"
-STATS = StreamStats(received=SNAPSHOT_CYCLE + 1, accepted=SNAPSHOT_CYCLE + 1, rate_hz=200.0,
-                    status="receiving strider/strider/telemetry from tcp/127.0.0.1:7447")
-
-
-def snapshot_text(record: dict) -> str:
-    return dashboard_text(record, STATS, width=120)
-
-
-def joint_cells(text: str, name: str) -> list[str]:
-    """The cells of joint ``name``'s row: #, joint, id, chain, position, velocity, current..."""
-    return next(line.split() for line in text.splitlines() if f" {name} " in line)
-
-
-def check_snapshot(text: str) -> None:
-    if os.environ.get("STRIDER_UPDATE_SNAPSHOTS") == "1":
-        SNAPSHOT.write_text(text, encoding="utf-8")
-    assert text == SNAPSHOT.read_text(encoding="utf-8")
-
-
-def recorded(tmp_path: Path, count: int) -> list[bytes]:
-    """The synthetic walk written by the recorder's MCAP writer, read back."""
-    path = tmp_path / "walk.mcap"
-    writer = TelemetryMcapWriter(path, "strider/strider/telemetry", {})
-    checker = RecordChecker(writer.key)
-    for data in walk_records(count, SNAPSHOT_CONFIG):
-        schema, _ = checker.check(data)
-        writer.write(schema, data)
-    writer.close({})
-    return load_recording(path).raw
 
 
 def test_dashboard_of_a_recorded_record_matches_the_snapshot(tmp_path: Path) -> None:

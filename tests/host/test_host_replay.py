@@ -7,8 +7,15 @@ import threading
 from pathlib import Path
 
 import pytest
-from host_fakes import SNAPSHOT_CYCLE, collect, endpoint, free_port
-from test_host_dashboard import check_snapshot, recorded, snapshot_text
+from host_fakes import (
+    SNAPSHOT_CYCLE,
+    check_snapshot,
+    collect,
+    endpoint,
+    free_port,
+    recorded,
+    snapshot_text,
+)
 
 from host.errors import HostError
 from host.replay import ReplayOptions, replay
