@@ -3,7 +3,11 @@
 The project never lets Zenoh pick interfaces: mode ``peer``, ``listen/endpoints`` and
 ``connect/endpoints`` set from ``--zenoh-listen`` / ``--zenoh-connect`` (both explicitly, an
 empty list included, since a peer's default is to listen on every interface), and multicast and
-gossip scouting switched off. Every endpoint must be ``tcp/127.x.y.z:<port>``.
+gossip scouting switched off. Endpoints are ``tcp/<IPv4>:<port>``: loopback by default; a
+robot that must be watched from a second machine is given its own unicast address explicitly
+(``--zenoh-listen tcp/192.168.1.20:7447``). Wildcard (``0.0.0.0``), multicast and broadcast
+addresses, names and other protocols are always refused, so nothing is ever discovered or
+exposed on an interface nobody named.
 """
 
 from __future__ import annotations
@@ -20,6 +24,7 @@ if TYPE_CHECKING:
     import zenoh
 
 _ROBOT_NAME = re.compile(r"[A-Za-z0-9_\-]+")
+_BROADCAST = ipaddress.IPv4Address("255.255.255.255")
 
 
 def telemetry_key(robot: str) -> str:
@@ -34,10 +39,11 @@ def schema_key(robot: str) -> str:
     return telemetry_key(robot) + "/schema"
 
 
-def loopback_endpoint(value: str) -> str:
-    """``tcp/127.x.y.z:port`` from ``tcp/HOST:PORT``, ``HOST:PORT`` or ``PORT``.
+def telemetry_endpoint(value: str) -> str:
+    """``tcp/A.B.C.D:port`` from ``tcp/HOST:PORT``, ``HOST:PORT`` or ``PORT`` (host 127.0.0.1).
 
-    Raises :class:`TelemetryError` naming the value for anything not on 127.0.0.0/8.
+    HOST must be a unicast IPv4 address; raises :class:`TelemetryError` naming the value for a
+    wildcard, multicast or broadcast address, a host name, or another protocol.
     """
     text = value.strip()
     if text.startswith("tcp/"):
@@ -52,10 +58,13 @@ def loopback_endpoint(value: str) -> str:
         port = int(port_text)
     except ValueError as exc:
         raise TelemetryError(
-            f"zenoh endpoint {value!r}: expected tcp/127.0.0.1:<port> ({exc})"
+            f"zenoh endpoint {value!r}: expected tcp/<IPv4 address>:<port> ({exc})"
         ) from exc
-    if not address.is_loopback:
-        raise TelemetryError(f"zenoh endpoint {value!r}: {address} is not a loopback address")
+    if address.is_unspecified or address.is_multicast or address == _BROADCAST:
+        raise TelemetryError(
+            f"zenoh endpoint {value!r}: {address} is not a unicast address "
+            "(wildcard, multicast and broadcast are never used)"
+        )
     if not 1 <= port <= 65535:
         raise TelemetryError(f"zenoh endpoint {value!r}: port {port} outside 1..65535")
     return f"tcp/{address}:{port}"
@@ -63,8 +72,8 @@ def loopback_endpoint(value: str) -> str:
 
 def zenoh_settings(listen: Sequence[str] = (), connect: Sequence[str] = ()) -> dict[str, object]:
     """The configuration keys and values (JSON-ready) for these endpoints."""
-    listen_endpoints = [loopback_endpoint(v) for v in listen]
-    connect_endpoints = [loopback_endpoint(v) for v in connect]
+    listen_endpoints = [telemetry_endpoint(v) for v in listen]
+    connect_endpoints = [telemetry_endpoint(v) for v in connect]
     if not listen_endpoints and not connect_endpoints:
         raise TelemetryError("zenoh: give at least one --zenoh-listen or --zenoh-connect endpoint")
     return {

@@ -17,8 +17,8 @@ from firmware_py.telemetry.errors import TelemetryError
 from firmware_py.telemetry.publisher import TelemetryPublisher
 from firmware_py.telemetry.ring import DropPolicy, Ring
 from firmware_py.telemetry.zenoh_config import (
-    loopback_endpoint,
     schema_key,
+    telemetry_endpoint,
     telemetry_key,
     zenoh_config,
     zenoh_settings,
@@ -70,15 +70,23 @@ def test_settings_are_loopback_peer_without_scouting() -> None:
         "scouting/gossip/enabled": False,
     }
     assert zenoh_settings(connect=["127.0.0.2:9"])["listen/endpoints"] == []  # never all NICs
-    assert loopback_endpoint(" 127.0.0.1:80 ") == "tcp/127.0.0.1:80"
+    assert telemetry_endpoint(" 127.0.0.1:80 ") == "tcp/127.0.0.1:80"
+    assert telemetry_endpoint("7447") == "tcp/127.0.0.1:7447"  # loopback unless told otherwise
+
+
+def test_an_explicit_unicast_robot_address_is_accepted_for_a_second_machine() -> None:
+    settings = zenoh_settings(listen=["tcp/192.168.1.5:7447"])
+    assert settings["listen/endpoints"] == ["tcp/192.168.1.5:7447"]
+    assert settings["scouting/multicast/enabled"] is False
 
 
 @pytest.mark.parametrize(
     "endpoint",
-    ["tcp/0.0.0.0:7447", "tcp/192.168.1.5:7447", "udp/127.0.0.1:7447", "localhost:7447",
-     "tcp/[::1]:7447", "tcp/127.0.0.1:0", "tcp/127.0.0.1:http"],
+    ["tcp/0.0.0.0:7447", "tcp/224.0.0.224:7447", "tcp/255.255.255.255:7447",
+     "udp/127.0.0.1:7447", "localhost:7447", "tcp/[::1]:7447", "tcp/127.0.0.1:0",
+     "tcp/127.0.0.1:http"],
 )  # fmt: skip
-def test_non_loopback_endpoints_are_refused(endpoint: str) -> None:
+def test_wildcard_multicast_broadcast_names_and_bad_ports_are_refused(endpoint: str) -> None:
     with pytest.raises(TelemetryError, match="zenoh endpoint"):
         zenoh_settings(listen=[endpoint])
 
