@@ -102,7 +102,7 @@ class TouchdownConfig:
     contact_force_n: float = 60.0
     early_window_s: float = 0.03
     confirm_timeout_s: float = 0.06
-    min_swing_time_s: float = 0.3
+    min_swing_time_s: float = 0.55
 
 
 @dataclass(frozen=True, slots=True)
@@ -160,6 +160,9 @@ class WalkingConfig:
         update_period_s: the step-timing update period [s].
         weights: eq. 7's ``(a1, a2)`` [1/m^2].
         dcm_tolerance_m: eq. 7's ``(Delta x, Delta y)`` [m]; None: the lipsim default.
+        retime_cop_fraction: the optimized planner re-times a step only when the current plan
+            asks eq. 5 for a CoP beyond this fraction of the CoP box's half-size [-] (0: at
+            every update, as the LIP walker), or ``retime_after_push_s`` after a push [s].
         ds_horizon_s: the double-support DCM feedback aims this far past the end of the double
             support [s] (:mod:`~firmware_py.walking.tracking`; ``T_ss`` is the LIP walker's).
         settle_s: double-support settle at rest before the walk starts [s].
@@ -177,6 +180,8 @@ class WalkingConfig:
     update_period_s: float = 0.1
     weights: tuple[float, float] = (1.0, 1.0)
     dcm_tolerance_m: tuple[float, float] | None = None
+    retime_cop_fraction: float = 0.5
+    retime_after_push_s: float = 0.3
     ds_horizon_s: float = 0.2
     settle_s: float = 0.5
     acceleration_filter_s: float = 0.01

@@ -298,3 +298,5 @@ class WalkingController:
         self.swing_phase = self.swing.evaluate(now, self.sole_position_m[swing],
                                                self.sole_velocity_m_s,
                                                self.sole_acceleration_m_s2)
+        # The sole is on its brick: from now on a contact ends the step, whatever the plan.
+        schedule.swing_complete = self.swing_phase >= 1.0

@@ -7,7 +7,11 @@ reference with double-support blends (:func:`firmware_py.lip.make_dcm_reference`
 Every call (the executive's 10 Hz slot, and at once on a detected push, ``replan_requested``):
 
 1. the schedule is advanced to now (touchdown by time and F/T contact, see the schedule);
-2. in single support with *optimized* timing, eq. 7 is solved for the measured DCM
+2. in single support with *optimized* timing, when the current plan would need an eq. 5 CoP
+   beyond ``retime_cop_fraction`` of the CoP box's half-size or a push was detected within
+   ``retime_after_push_s`` (the walking robot's own tracking errors of a centimetre or two
+   would otherwise re-time every step, and the re-timings feed on each other), eq. 7 is solved
+   for the measured DCM
    (:func:`firmware_py.lipsim.controller.step_timing_problem`, the same problem as the LIP walker,
    its remaining-time lower bound additionally floored at what the swing leg can still do,
    ``min_swing_time_s`` times the fraction of the swing left); the solution's touchdown (rounded
@@ -28,9 +32,11 @@ from __future__ import annotations
 import dataclasses
 
 from firmware_py.lip.footsteps import make_footstep_plan
-from firmware_py.lip.reference import PhaseKind, make_dcm_reference, sample_phase
+from firmware_py.lip.reference import Phase, PhaseKind, make_dcm_reference, sample_phase
+from firmware_py.lip.tracking import eq5_cop
 from firmware_py.lipsim.config import Timing
 from firmware_py.lipsim.controller import (
+    StepPlan,
     optimized_step_plan,
     solver_for,
     step_timing_problem,
@@ -59,6 +65,18 @@ def swing_floored_problem(problem: StepTimingProblem, elapsed_s: float, planned_
     if floor <= low:
         return problem
     return dataclasses.replace(problem, remaining_time_bounds=(floor, high))
+
+
+def plan_needs_retiming(phase: Phase, plan: StepPlan, now_s: float, dcm: Vec2, omega: float,
+                        cop_fraction: float) -> bool:
+    """Whether the current plan asks eq. 5 for a CoP beyond ``cop_fraction`` of the CoP box's
+    half-size (per axis, from its centre): only then is the step re-timed (0: always)."""
+    assert phase.cop_box is not None
+    u = eq5_cop(dcm, plan.dcm_target_in_world, plan.touchdown_time_s - now_s, omega)
+    (x0, x1), (y0, y1) = phase.cop_box
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    return (abs(u[0] - cx) > cop_fraction * 0.5 * (x1 - x0)
+            or abs(u[1] - cy) > cop_fraction * 0.5 * (y1 - y0))
 
 
 class WalkingPlanner:
@@ -92,7 +110,12 @@ class WalkingPlanner:
         if (self._solve is not None and phase.kind is PhaseKind.SINGLE and plan is not None
                 and now < plan.touchdown_time_s):
             # (Past the planned touchdown the step only waits for its contact.)
-            self._optimize(phase, elapsed, now, dcm)
+            est = state.estimate
+            pushed = est.push_count > 0 and (
+                state.time_ns - est.push_last_time_ns) * 1e-9 < self.config.retime_after_push_s
+            if pushed or plan_needs_retiming(phase, plan, now, dcm, self.config.omega,
+                                             self.config.retime_cop_fraction):
+                self._optimize(phase, elapsed, now, dcm)
         self.write(now, dcm, plan_out)
 
     def _optimize(self, phase, elapsed: float, now: float, dcm: Vec2) -> None:

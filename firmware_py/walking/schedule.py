@@ -8,7 +8,9 @@ nominal; optimized: the planner's, within [T_min, T_max]), confirmed by the swin
 F/T: it ends
 
 - at the planned touchdown if the swing foot is loaded then,
-- earlier, at the first loaded cycle within ``early_window_s`` before it (an early touchdown),
+- earlier, at the first loaded cycle within ``early_window_s`` before it, or at any time once the
+  controller has marked the swing complete (:attr:`GaitSchedule.swing_complete`: the sole
+  reached its brick while a later re-timing was still waiting) (an early touchdown),
 - or, if no contact comes, ``confirm_timeout_s`` after it (the foot then stands anyway).
 
 :meth:`GaitSchedule.advance` is idempotent for a given time; the planner calls it at 10 Hz and
@@ -49,6 +51,7 @@ class GaitSchedule:
         self.step_durations_s: list[float] = []
         self.early_touchdowns = 0
         self.late_touchdowns = 0
+        self.swing_complete = False  # set by the controller when the swing has reached its end
 
     def start(self, now_s: float) -> None:
         """Begin: rest in double support, the walk's transfer ``settle_s`` from now."""
@@ -101,6 +104,7 @@ class GaitSchedule:
                 break
             self.phase_index += 1
             self.phase_start_s = now_s
+            self.swing_complete = False
             self._set_plan(None)
             nxt = self.phase
             if nxt.kind is PhaseKind.SINGLE:
@@ -111,7 +115,8 @@ class GaitSchedule:
     def _touchdown_now(self, now_s: float, swing_loaded: bool) -> bool:
         assert self.step_plan is not None
         planned = self.step_plan.touchdown_time_s
-        if swing_loaded and now_s >= planned - self.touchdown.early_window_s - 1e-9:
+        window = now_s >= planned - self.touchdown.early_window_s - 1e-9
+        if swing_loaded and (window or self.swing_complete):
             if now_s < planned - 1e-9:
                 self.early_touchdowns += 1
             return True
