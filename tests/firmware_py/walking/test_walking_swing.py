@@ -89,9 +89,11 @@ def test_retiming_keeps_position_velocity_and_acceleration_continuous(new_end_s:
     assert law_after == pytest.approx(law_before, abs=1e-9)
     for b, a in zip(before, after, strict=True):
         assert np.allclose(b, a, atol=1e-9)
-    # Continuous just around the switch too (no jump in acceleration at a finite step).
-    _, _, acc = sample(swing, np.array([now - 1e-4, now + 1e-4]))
-    assert np.max(np.abs(acc[1] - acc[0])) < 0.05 * max(np.max(np.abs(acc)), 1.0)
+    # Continuous across the switch: the change of acceleration shrinks with the interval
+    # (bounded jerk), where a jump would stay the same.
+    wide = sample(swing, np.array([now - 1e-4, now + 1e-4]))[2]
+    narrow = sample(swing, np.array([now - 1e-7, now + 1e-7]))[2]
+    assert np.max(np.abs(narrow[1] - narrow[0])) < 0.01 * np.max(np.abs(wide[1] - wide[0])) + 1e-9
     p, v, _ = sample(swing, np.array([new_end_s]))
     assert np.allclose(p[0], END, atol=1e-9) and np.allclose(v[0], 0.0, atol=1e-9)
     assert swing.end_time_s == new_end_s
