@@ -260,6 +260,13 @@ class Chain:
                 )
 
     def _dispatch(self, command: object, dxl_id: int, wire: WireClock) -> None:
+        kind = type(command)
+        if kind is SyncWrite:  # the cycle's instructions first
+            reads.sync_write(self, command.address, command.items)  # type: ignore[attr-defined]
+            return
+        if kind is SyncRead and not command.fast:  # type: ignore[attr-defined]
+            reads.sync_read(self, wire, command)  # type: ignore[arg-type]
+            return
         each = self._each
         match command:
             case Ping():

@@ -34,6 +34,7 @@ from protocol.dxl.constants import CLEAR_MULTI_TURN_PARAMS
 from protocol.tables import Model
 from sim_bus.dxl.config import DeviceConfig
 from sim_bus.dxl.errors import DxlSimError
+from sim_bus.dxl.fastpath import status_bytes
 from sim_bus.dxl.joint_model import JointModel, JointModelConfig, default_joint_config
 from sim_bus.dxl.memory import OK, ControlMemory, Slot
 from sim_bus.dxl.motor import MotorModel
@@ -225,6 +226,17 @@ class Device:
         error, data = self.memory.read(address, length)
         return self.status(error, data)
 
+    def read_reply(self, address: int, length: int, reply_id: int) -> bytes | None:
+        """:meth:`read`, then its status packet from ``reply_id`` as :meth:`Chain.send`
+        builds it without faults; ``None`` when Status Return Level 0 keeps it silent."""
+        self.motor.refresh()
+        error, data = self.memory.read(address, length)
+        if self.status_return_level < 1:
+            return None
+        if self.memory.data[self._at[0]]:
+            error |= ALERT
+        return status_bytes(reply_id, error, data)
+
     def _plan(self, address: int, data: bytes) -> tuple[int, list]:
         memory = self.memory
         hes_at, torque_at, mode_at, shutdown_at = self._at
@@ -272,7 +284,7 @@ class Device:
             return self.status(ErrorNumber.RESULT_FAIL)
         before = memory.version
         memory.store(slot, value)
-        self.motor.note_write(slot.name, before)
+        self.motor.note_write(slot.name, before, value)
         if slot.name in self._loop_resets:
             self.motor.reset_loops()
         return self.status()

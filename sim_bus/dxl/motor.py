@@ -22,6 +22,7 @@ the model's LSB, current with seeded Gaussian noise, input voltage, temperature,
 from __future__ import annotations
 
 import math
+import struct
 from collections.abc import Callable
 
 import numpy as np
@@ -38,6 +39,9 @@ from sim_bus.joint import Joint
 #: Present registers every model has, in the order :meth:`MotorModel.refresh` computes them.
 PRESENT_BASE = ("present_position", "present_velocity", "present_current")
 PRESENT_BASE += ("present_input_voltage", "present_temperature", "moving")
+#: The address order of PRESENT_BASE that one struct packs at once (PRO-R).
+BLOCK_ORDER = ("moving", "present_position", "present_velocity", "present_current")
+BLOCK_ORDER += ("present_input_voltage", "present_temperature")
 _INF = math.inf
 
 
@@ -83,6 +87,8 @@ class MotorModel:
             (name, item.struct.pack_into, item.address, item.min, item.max)
             for name, item in ((n, model.item(n)) for n in self._present_names(memory))
         ]
+        self._bounds = tuple(v for pack, at, low, high in self._present_base for v in (low, high))
+        self._block = self._present_block(model)
         homing = model.item("homing_offset")
         self._homing = (homing.struct.unpack_from, homing.address)
         self._torque_per_a = self.kt * config.gear_efficiency
@@ -118,6 +124,21 @@ class MotorModel:
     @property
     def detected_errors(self) -> int:
         return self.thermal.detected_errors
+
+    @staticmethod
+    def _present_block(model: tables.Model) -> tuple[Callable[..., None], int] | None:
+        """``(pack_into, address)`` of one struct over the base present registers when they lie
+        in :data:`BLOCK_ORDER` with only undefined bytes between them (PRO-R 610..625)."""
+        items = sorted((model.item(n) for n in PRESENT_BASE), key=lambda it: it.address)
+        if tuple(it.name for it in items) != BLOCK_ORDER:
+            return None
+        layout, at = "<", items[0].address
+        for item in items:
+            if any(model.table.item_at(a) is not None for a in range(at, item.address)):
+                return None
+            layout += "x" * (item.address - at) + item.struct.format[-1]
+            at = item.end
+        return struct.Struct(layout).pack_into, items[0].address
 
     @staticmethod
     def _present_names(memory: ControlMemory) -> list[str]:
@@ -164,15 +185,19 @@ class MotorModel:
         self._load_pwm()
         self._load_limits()
 
-    def note_write(self, name: str, before: int) -> None:
-        """Item ``name`` was just stored, the memory version moving on from ``before``: if the
-        parameters were up to date, re-read only those that depend on it."""
+    def note_write(self, name: str, before: int, value: int | None = None) -> None:
+        """Item ``name`` was just stored (raw ``value``, if given), the memory version moving
+        on from ``before``: if the parameters were up to date, re-read only those that depend
+        on it."""
         if self._version != before:
             return  # already behind: everything is re-read at the next use
         load = self._loader.get(name)
         if load is not None:
             self.thermal.release()  # the held steps ran with the old parameters
-            load()
+            if value is not None and name == self.goal_current_name:
+                self._set_goal_current(value)  # what _load_current reads back
+            else:
+                load()
         self._version = self.mem.version
 
     def _load_mode(self) -> None:
@@ -183,7 +208,10 @@ class MotorModel:
     def _load_current(self) -> None:
         get = self.mem.get
         self.i_limit = get(self.limit_name) * self.i_scale
-        self.goal_i = get(self.goal_current_name) * self.i_scale
+        self._set_goal_current(get(self.goal_current_name))
+
+    def _set_goal_current(self, raw: int) -> None:
+        self.goal_i = raw * self.i_scale
         if self.pro_r:
             self.i_cap = min(abs(self.goal_i), self.i_limit) if self.goal_i else self.i_limit
         else:
@@ -331,9 +359,27 @@ class MotorModel:
         current = round((self.current_a + noise_a) / self.i_scale)
         volts = round((thermal.voltage_v + noise_v) * 10.0)
         temperature = round(thermal._temperature_c)
-        values = (position, velocity, current, volts, temperature, int(moving))
-        for (pack, address, low, high), value in zip(self._present_base, values, strict=True):
-            pack(data, address, value if low <= value <= high else (low if value < low else high))
+        moved = int(moving)
+        lo_p, hi_p, lo_v, hi_v, lo_c, hi_c, lo_u, hi_u, lo_t, hi_t, lo_m, hi_m = self._bounds
+        if not lo_p <= position <= hi_p:
+            position = lo_p if position < lo_p else hi_p
+        if not lo_v <= velocity <= hi_v:
+            velocity = lo_v if velocity < lo_v else hi_v
+        if not lo_c <= current <= hi_c:
+            current = lo_c if current < lo_c else hi_c
+        if not lo_u <= volts <= hi_u:
+            volts = lo_u if volts < lo_u else hi_u
+        if not lo_t <= temperature <= hi_t:
+            temperature = lo_t if temperature < lo_t else hi_t
+        if not lo_m <= moved <= hi_m:
+            moved = lo_m if moved < lo_m else hi_m
+        if self._block is not None:
+            pack, at = self._block
+            pack(data, at, moved, position, velocity, current, volts, temperature)
+        else:
+            values = (position, velocity, current, volts, temperature, moved)
+            for (pack, address, _, _), value in zip(self._present_base, values, strict=True):
+                pack(data, address, value)
         if self._present:
             self._refresh_extras(data, moving)
 

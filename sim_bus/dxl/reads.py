@@ -21,7 +21,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
-from protocol.dxl import DxlArgumentError, ErrorNumber, build_fast_reply
+from protocol.dxl import DxlArgumentError, ErrorNumber, SyncRead, build_fast_reply
+from sim_bus.dxl.faults import NO_FAULT
 from sim_bus.dxl.wire import FAST_REPLY_OVERHEAD, WireClock
 
 if TYPE_CHECKING:
@@ -48,6 +49,30 @@ def sync_write(chain: Chain, address: int, items: tuple[tuple[int, bytes], ...])
         for device in listening.get(dxl_id, ()):
             if not decide(device).absent:
                 device.write(address, data)
+
+
+def sync_read(chain: Chain, wire: WireClock, command: SyncRead) -> None:
+    """A (not fast) Sync Read: :func:`group_read` of its IDs, a motor without fault rules
+    answering through :meth:`Device.read_reply` (the same reply, without the intermediates)."""
+    listening = chain._hearing()
+    decide, address, length = chain.decide, command.address, command.length
+    for dxl_id in command.ids:
+        devices = listening.get(dxl_id)
+        if not devices:
+            return  # nobody answers: the rest of the chain waits for ever
+        device = devices[0]
+        decision = decide(device)
+        if decision is NO_FAULT:
+            reply = device.read_reply(address, length, dxl_id)
+            if reply is None:
+                return  # Status Return Level 0: silent
+            wire.reply(dxl_id, reply, device.return_delay_s)
+            continue
+        if decision.absent:
+            return
+        outcome = device.read(address, length)
+        if not chain.send(wire, device, dxl_id, outcome, decision, READ_LEVEL):
+            return
 
 
 def group_read(

@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from protocol import dxl
 from sim_bus.dxl import Device, DeviceConfig, build_chains, parse_motors
-from sim_bus.dxl.fastpath import ChainParser, decode_command, status_bytes
+from sim_bus.dxl.fastpath import ChainParser, crc16_of, decode_command, status_bytes
 from sim_bus.dxl.memory import ControlMemory
 
 PARAMETERS = ("mode", "torque_on", "i_limit", "goal_i", "i_cap", "v_limit", "goal_w", "prof_v")
@@ -176,3 +176,41 @@ def test_listeners_follow_id_baud_and_plugging_changes() -> None:
     assert sorted(chain.listeners()) == [1, 9]
     chain.baud_bps = 57_600
     assert sorted(chain.listeners()) == [3]
+
+
+@settings(max_examples=300, derandomize=True, deadline=None)
+@given(st.binary(max_size=40), st.integers(0, 40), st.integers(0, 40), st.integers(0, 0xFFFF))
+def test_crc16_of_matches_crc16(data: bytes, start: int, end: int, crc: int) -> None:
+    start, end = min(start, len(data)), min(end, len(data))
+    assert crc16_of(data, start, end, crc) == dxl.crc16(data, start, end, crc)
+    assert crc16_of(data, crc=crc) == dxl.crc16(data, crc=crc)
+
+
+@pytest.mark.parametrize("model", ["H54-200-S500-R", "PH54-200-S500-R"])
+def test_read_reply_is_the_status_the_chain_would_send(model: str) -> None:
+    config = DeviceConfig(current_noise_a=0.0, voltage_noise_v=0.0)
+    (chain,) = build_chains(parse_motors(f"{model}:1"), config=config)
+    device = chain.device(1)
+    for address, length in [(611, 12), (574, 10), (0, 3), (890, 40), (1, 2000)]:
+        expected = dxl.build_status(1, *_outcome(device.read(address, length)))
+        assert device.read_reply(address, length, 1) == expected
+    device.raise_hardware_error(0x04)
+    assert device.read_reply(0, 2, 1) == dxl.build_status(1, 0x80, device.memory.data[0:2])
+    device.memory.set("status_return_level", 0)
+    assert device.read_reply(0, 2, 1) is None
+
+
+def _outcome(outcome: object) -> tuple[int, bytes]:
+    return outcome.error, outcome.data  # type: ignore[attr-defined]
+
+
+def test_present_registers_packed_at_once_equal_one_by_one() -> None:
+    config = DeviceConfig(current_noise_a=0.01, voltage_noise_v=0.05)
+    one, other = (Device("H54-200-S500-R", 1, config=config) for _ in range(2))
+    assert one.motor._block is not None
+    other.motor._block = None  # the general packing
+    for q in (0.3, -2.0, 1e6, -1e6):  # the last two clip Present Position
+        for device in (one, other):
+            device.joint.reset(q, q * 0.1)  # type: ignore[attr-defined]
+            device.motor.refresh()
+        assert one.memory.data == other.memory.data
