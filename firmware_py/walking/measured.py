@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from firmware_py.runtime.state import RobotState
+from firmware_py.walking.kinematics import rotation_from_quaternion_xyzw
 
 
 class MeasuredState:
@@ -34,16 +35,7 @@ class MeasuredState:
         w, x, y, z = w / norm, x / norm, y / norm, z / norm
         q = self.quaternion_xyzw
         q[0], q[1], q[2], q[3] = x, y, z, w
-        r = self.rotation_pelvis_to_world
-        r[0, 0] = 1.0 - 2.0 * (y * y + z * z)
-        r[0, 1] = 2.0 * (x * y - z * w)
-        r[0, 2] = 2.0 * (x * z + y * w)
-        r[1, 0] = 2.0 * (x * y + z * w)
-        r[1, 1] = 1.0 - 2.0 * (x * x + z * z)
-        r[1, 2] = 2.0 * (y * z - x * w)
-        r[2, 0] = 2.0 * (x * z - y * w)
-        r[2, 1] = 2.0 * (y * z + x * w)
-        r[2, 2] = 1.0 - 2.0 * (x * x + y * y)
+        r = rotation_from_quaternion_xyzw(x, y, z, w, self.rotation_pelvis_to_world)
         np.matmul(r, state.sensors.imu.gyro_rad_s, out=self.angular_velocity_in_world_rad_s)
         estimate = state.estimate
         self.cop_feet_in_world_m[0] = estimate.cop_right_in_world_m

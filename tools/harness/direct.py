@@ -153,7 +153,7 @@ def run_standing(config: HarnessConfig, duration_s: float, plant: Plant | None =
         loop.read(n)
         controller.compute(loop.state, loop.command, loop.dt)
         loop.actuate(controller.joint_loop)
-        _record(record, loop, n, None)
+        record.append(loop.plant, loop.state, loop.sole_frames, n * loop.dt, None)
     return record, loop.plant
 
 
@@ -221,7 +221,7 @@ def run_walk(config: HarnessConfig, plant: Plant | None = None
             cmd2 += dc_x * dc_x + dc_y * dc_y
             err_cycles += 1
         loop.actuate(controller.joint_loop)
-        _record(record, loop, n, controller)
+        record.append(loop.plant, loop.state, loop.sole_frames, n * loop.dt, controller)
         while pending and pending[0][0] <= now + 1e-9:
             _, side, target = pending.pop(0)
             sole, _ = loop.plant.link_pose_in_world(loop.sole_frames[side])
@@ -263,35 +263,6 @@ def run_walk(config: HarnessConfig, plant: Plant | None = None
 def _schedule_push(plant: Plant, push: Push, start_s: float) -> None:
     fx, fy = push.force_in_world_n
     plant.push((fx, fy, 0.0), push.duration_s, start_s=max(start_s, plant.time_s))
-
-
-def _record(record: Trajectory, loop: _Loop, cycle: int,
-            controller: WalkingController | None) -> None:
-    if record.count >= record.capacity:
-        return
-    a, row, est, plant = record.arrays, record.row(), loop.state.estimate, loop.plant
-    a["time_s"][row] = cycle * loop.dt
-    a["com_m"][row] = est.com_position_in_world_m
-    a["dcm_m"][row] = est.dcm_in_world_m
-    a["cop_measured_m"][row] = est.cop_measured_in_world_m
-    position, quaternion = plant.base_pose()
-    a["base_m"][row] = position
-    a["tilt_rad"][row] = math.acos(min(max(rotation_from_quaternion(quaternion)[2, 2], -1.0),
-                                       1.0))
-    a["sole_right_m"][row] = plant.link_pose_in_world(loop.sole_frames["right"])[0]
-    a["sole_left_m"][row] = plant.link_pose_in_world(loop.sole_frames["left"])[0]
-    a["force_right_n"][row] = loop.state.sensors.ft_right.force_n[2]
-    a["force_left_n"][row] = loop.state.sensors.ft_left.force_n[2]
-    a["push_n"][row] = sum(
-        math.hypot(p.force_in_world_n[0], p.force_in_world_n[1]) for p in plant.pushes
-        if p.start_step <= plant.step_count - 1 < p.end_step)
-    if controller is not None:
-        a["com_ref_m"][row] = controller.com.position
-        a["cop_command_m"][row] = controller.cop_command_in_world
-        a["cop_nominal_m"][row] = controller.cop_nominal_in_world
-        a["phase_index"][row] = controller.planner.schedule.phase_index
-        a["swing_phase"][row] = controller.swing_phase
-    record.commit()
 
 
 def pushes_for(specs: Sequence[Push]) -> tuple[Push, ...]:

@@ -2,10 +2,16 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import ClassVar
 
 import numpy as np
+
+from firmware_py.runtime.state import RobotState
+from firmware_py.walking.controller import WalkingController
+from sim_bus.plant import Plant
+from sim_bus.plant.frames import rotation_from_quaternion
 
 RMS_COP_DEFINITION = (
     "delta_u_RMS = sqrt(mean(du_x^2 + du_y^2)) with du = CoP measured (both ankle F/T) - the "
@@ -30,12 +36,33 @@ class Trajectory:
         self.count = 0
         self.arrays = {name: np.zeros((cycles, width)) for name, width in self.FIELDS.items()}
 
-    def row(self) -> int:
-        """The next row to fill (the caller writes ``arrays[name][row]``)."""
-        return self.count
-
-    def commit(self) -> None:
-        """Keep the row just written."""
+    def append(self, plant: Plant, state: RobotState, sole_frames: dict[str, str],
+               time_s: float, controller: WalkingController | None) -> None:
+        """Record one cycle (nothing once full): estimate, plant ground truth, controller."""
+        if self.count >= self.capacity:
+            return
+        a, row, est = self.arrays, self.count, state.estimate
+        a["time_s"][row] = time_s
+        a["com_m"][row] = est.com_position_in_world_m
+        a["dcm_m"][row] = est.dcm_in_world_m
+        a["cop_measured_m"][row] = est.cop_measured_in_world_m
+        position, quaternion = plant.base_pose()
+        a["base_m"][row] = position
+        up = rotation_from_quaternion(quaternion)[2, 2]
+        a["tilt_rad"][row] = math.acos(min(max(up, -1.0), 1.0))
+        a["sole_right_m"][row] = plant.link_pose_in_world(sole_frames["right"])[0]
+        a["sole_left_m"][row] = plant.link_pose_in_world(sole_frames["left"])[0]
+        a["force_right_n"][row] = state.sensors.ft_right.force_n[2]
+        a["force_left_n"][row] = state.sensors.ft_left.force_n[2]
+        a["push_n"][row] = sum(
+            math.hypot(p.force_in_world_n[0], p.force_in_world_n[1]) for p in plant.pushes
+            if p.start_step <= plant.step_count - 1 < p.end_step)
+        if controller is not None:
+            a["com_ref_m"][row] = controller.com.position
+            a["cop_command_m"][row] = controller.cop_command_in_world
+            a["cop_nominal_m"][row] = controller.cop_nominal_in_world
+            a["phase_index"][row] = controller.planner.schedule.phase_index
+            a["swing_phase"][row] = controller.swing_phase
         self.count += 1
 
     def __getitem__(self, name: str) -> np.ndarray:

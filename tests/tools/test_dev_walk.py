@@ -1,0 +1,77 @@
+"""``strider dev walk``: the whole-body controller on the plant through the direct harness."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from tools import cli
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def run_json(capsys: pytest.CaptureFixture[str], argv: list[str]) -> dict[str, object]:
+    assert cli.main(argv) == 0
+    captured = capsys.readouterr()
+    assert "whole-body walk" in captured.err  # the human summary goes to stderr with --json
+    return json.loads(captured.out)
+
+
+def test_two_steps_json_with_units_and_a_plot(capsys: pytest.CaptureFixture[str],
+                                             tmp_path: Path) -> None:
+    png = tmp_path / "walk.png"
+    out = run_json(capsys, ["dev", "walk", "--steps", "2", "--timing", "fixed", "--json",
+                            "--plot", str(png)])
+    assert out["steps_planned"] == 2 and out["steps_taken"] == 2 and out["fell"] is False
+    assert len(out["landing_errors_m"]) == 2 and out["max_landing_error_m"] < 0.02
+    assert all(0.55 < d < 0.7 for d in out["step_durations_s"])
+    assert out["rms_cop_error_m"] > 0.0 and "measured" in out["rms_cop_error_definition"]
+    assert out["controller_median_us"] > 0.0 and out["plant_steps_per_s"] > 0.0
+    assert out["pushes"] == [] and out["solves"] == 0
+    assert png.read_bytes()[:8] == PNG_MAGIC
+
+
+def test_human_output(capsys: pytest.CaptureFixture[str]) -> None:
+    assert cli.main(["dev", "walk", "--steps", "1", "--timing", "fixed"]) == 0
+    out = capsys.readouterr().out
+    assert "steps taken: 1" in out and "fell: no" in out and "RMS CoP error" in out
+    assert "controller compute per cycle" in out
+
+
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["dev", "walk", "--steps", "0"], "--steps"),
+        (["dev", "walk", "--steps", "4", "--push", "100@s5:0.5"], "past the last step"),
+        (["dev", "walk", "--push", "100@s3:1.5"], "phase '1.5'"),
+    ],
+)
+def test_bad_arguments_are_named(capsys: pytest.CaptureFixture[str], argv: list[str],
+                                 message: str) -> None:
+    assert cli.main(argv) == 2
+    assert message in capsys.readouterr().err
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("timing", ["fixed", "optimized"])
+def test_eleven_steps_on_the_bricks(capsys: pytest.CaptureFixture[str], timing: str) -> None:
+    out = run_json(capsys, ["dev", "walk", "--timing", timing, "--seed", "1", "--json"])
+    assert out["fell"] is False and out["steps_taken"] == 11
+    assert out["max_landing_error_m"] < 0.02  # every sole centre on its brick within 2 cm
+    durations = out["step_durations_s"]
+    assert all(0.35 <= d <= 1.0 + 0.07 for d in durations)
+    if timing == "fixed":
+        assert all(abs(d - 0.6) < 0.03 for d in durations)  # nominal, up to the contact
+
+
+@pytest.mark.slow
+def test_optimized_timing_shortens_a_pushed_step_and_lengthens_a_pulled_one(
+        capsys: pytest.CaptureFixture[str]) -> None:
+    pushed = run_json(capsys, ["dev", "walk", "--push", "100@s3:0.5:x", "--json"])
+    pulled = run_json(capsys, ["dev", "walk", "--push", "100@s3:0.5:-x", "--json"])
+    for out in (pushed, pulled):
+        assert out["fell"] is False and out["steps_taken"] == 11 and out["solves"] > 0
+    assert pushed["step_durations_s"][2] < 0.6 - 0.04
+    assert pulled["step_durations_s"][2] > 0.6 + 0.1
