@@ -75,3 +75,11 @@ def test_optimized_timing_shortens_a_pushed_step_and_lengthens_a_pulled_one(
         assert out["fell"] is False and out["steps_taken"] == 11 and out["solves"] > 0
     assert pushed["step_durations_s"][2] < 0.6 - 0.04
     assert pulled["step_durations_s"][2] > 0.6 + 0.1
+
+
+def test_json_stdout_is_one_object_even_at_the_file_descriptor(
+        capfd: pytest.CaptureFixture[str]) -> None:
+    """PyBullet prints to fd 1 when it connects; that must not reach a --json stdout."""
+    assert cli.main(["dev", "walk", "--steps", "1", "--timing", "fixed", "--json"]) == 0
+    out = capfd.readouterr().out
+    assert json.loads(out)["steps_taken"] == 1

@@ -18,9 +18,12 @@ estimate. ``run_standing`` holds the posture with the :class:`StandingController
 
 from __future__ import annotations
 
+import contextlib
 import math
+import os
+import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -81,7 +84,22 @@ def make_plant(config: HarnessConfig) -> Plant:
                                 "left" if gait.first_swing_left else "right")
     plant_config = PlantConfig(seed=config.seed,
                                initial_joint_noise_rad=config.initial_joint_noise_rad)
-    return Plant(config=plant_config, terrain=brick_terrain(footholds, config.brick_height_m))
+    with _stdout_to_stderr():
+        return Plant(config=plant_config, terrain=brick_terrain(footholds, config.brick_height_m))
+
+
+@contextlib.contextmanager
+def _stdout_to_stderr() -> Iterator[None]:
+    """PyBullet's C library prints ``argv[0]=`` to file descriptor 1 when it connects, which
+    would corrupt a ``--json`` stdout: send fd 1 to fd 2 meanwhile."""
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        os.dup2(2, 1)
+        yield
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
 
 
 class _Loop:
