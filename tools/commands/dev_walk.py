@@ -68,8 +68,9 @@ def run(args: argparse.Namespace) -> int:
         print(f"push {format_push(spec)}: {when}", file=human)
     print(f"controller compute per cycle: median {summary.controller_median_us:.0f} us, "
           f"p99 {summary.controller_p99_us:.0f} us; planner median "
-          f"{summary.planner_median_us:.0f} us; plant {summary.plant_steps_per_s:.0f} steps/s "
-          f"({summary.sim_time_s:.2f} s simulated in {summary.wall_time_s:.1f} s)", file=human)
+          f"{summary.planner_median_us:.0f} us; {summary.plant_steps_per_s:.0f} plant steps/s "
+          f"for the whole loop ({summary.physics_steps_per_s:.0f}/s for the physics alone; "
+          f"{summary.sim_time_s:.2f} s simulated in {summary.wall_time_s:.1f} s)", file=human)
     if args.json:
         print(json.dumps({
             "timing": summary.timing,
@@ -99,6 +100,7 @@ def run(args: argparse.Namespace) -> int:
             "planner_median_us": summary.planner_median_us,
             "planner_p99_us": summary.planner_p99_us,
             "plant_steps_per_s": summary.plant_steps_per_s,
+            "physics_steps_per_s": summary.physics_steps_per_s,
             "sim_time_s": summary.sim_time_s,
             "wall_time_s": summary.wall_time_s,
         }))

@@ -273,6 +273,8 @@ def run_walk(config: HarnessConfig, plant: Plant | None = None
         planner_median_us=float(np.median(plan_us)),
         planner_p99_us=float(np.percentile(plan_us, 99)),
         plant_steps_per_s=n * PHYSICS_STEPS_PER_CYCLE / wall if wall > 0 else 0.0,
+        physics_steps_per_s=(n * PHYSICS_STEPS_PER_CYCLE / loop.plant_wall_s
+                             if loop.plant_wall_s > 0 else 0.0),
         sim_time_s=n * loop.dt, wall_time_s=wall,
     )
     return summary, record

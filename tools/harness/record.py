@@ -93,7 +93,8 @@ class WalkSummary:
         push_detections: cycles the push detector fired; solves: step-timing solves.
         controller_median_us / controller_p99_us, planner_median_us / planner_p99_us:
             compute time per call [us] (wall clock of this process).
-        plant_steps_per_s: physics steps per second of wall time, for the whole loop.
+        plant_steps_per_s: physics steps per second of wall time, for the whole loop;
+            physics_steps_per_s: the same for the physics steps alone.
         sim_time_s / wall_time_s: simulated and elapsed time [s].
     """
 
@@ -119,6 +120,7 @@ class WalkSummary:
     planner_median_us: float
     planner_p99_us: float
     plant_steps_per_s: float
+    physics_steps_per_s: float
     sim_time_s: float
     wall_time_s: float
 
