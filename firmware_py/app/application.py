@@ -132,12 +132,7 @@ class Application:
         )
         self.bus = bus
         self.safety = Safety(self._limits(bus), config.safety)
-        self.sequencer = Sequencer(
-            config.run,
-            self.safety,
-            config.safety.sensor_stale_cycles,
-            config.safety.overrun_window_cycles,
-        )
+        self.sequencer = Sequencer(config.run, self.safety, config.safety)
         self.safety.handle(SafetyEvent.OPERATOR_START)
         for line in backend.lines:
             self.log(line)
@@ -151,13 +146,14 @@ class Application:
 
     def run(self) -> RunSummary:
         """Run the whole sequence (module docstring); the summary. StartupError on refusal."""
+        bus = None
         try:
             bus = self._start()
-        except StartupError:
-            if self.safety is not None:
-                self.safety.handle(SafetyEvent.CHECKS_FAILED)
-            self.backend.close()
-            raise
+        finally:
+            if bus is None:  # refused, or a port that would not open: close what did open
+                if self.safety is not None:
+                    self.safety.handle(SafetyEvent.CHECKS_FAILED)
+                self.backend.close()
         restore = None
         try:
             self._build(bus)

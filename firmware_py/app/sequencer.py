@@ -4,10 +4,10 @@ Start-up of the buses (ping, verify, configure) happens before the loop, in CHEC
 starts in CHECK too, and :class:`Sequencer` (called at the end of every cycle) posts:
 
 * CHECKS_PASSED once every motor answered and every sensor (IMU, both F/T) was fresh for
-  ``check_cycles`` consecutive cycles, and no cycle overran its deadline within the fault
-  monitor's overrun window (the start-up transient must not count as an overrun storm the
-  moment torque is on); CHECKS_FAILED (with the reason kept in ``failure``) if that does not
-  happen within ``check_timeout_s``;
+  ``check_cycles`` consecutive cycles, and fewer than half the fault monitor's overrun-storm
+  count of cycles overran their deadline within its window (the start-up transient must
+  not turn into an overrun storm the moment torque is on); CHECKS_FAILED (with the reason
+  kept in ``failure``) if that does not happen within ``check_timeout_s``;
 * OPERATOR_STAND in READY, unless read-only (then the run stays in READY, torque off);
 * an operator stop once ``duration_s`` has passed (STAND: damping, then torque off).
 
@@ -21,6 +21,7 @@ import numpy as np
 
 from firmware_py.app.config import RunConfig
 from firmware_py.runtime.clock import CycleTiming
+from firmware_py.runtime.fault_monitor import SafetyConfig
 from firmware_py.runtime.safety import Safety
 from firmware_py.runtime.state import RobotState
 from protocol.telemetry.codes import RuntimeState, SafetyEvent
@@ -31,14 +32,15 @@ MAX_TRANSITIONS = 64
 class Sequencer:
     """Posts the run's operator and check events (see the module docstring)."""
 
-    def __init__(
-        self, config: RunConfig, safety: Safety, stale_cycles: int, overrun_window_cycles: int
-    ) -> None:
+    def __init__(self, config: RunConfig, safety: Safety, limits: SafetyConfig) -> None:
         self.config = config
         self.safety = safety
-        self.stale_cycles = stale_cycles
-        self.overrun_window_cycles = overrun_window_cycles
-        self._last_overrun = -overrun_window_cycles
+        self.stale_cycles = limits.sensor_stale_cycles
+        self.overrun_window_cycles = window = limits.overrun_window_cycles
+        # The cycles of the latest overruns (half the storm count): CHECK is calm when the
+        # oldest of them left the window.
+        self._overruns = np.full(max(1, limits.overrun_storm_count // 2), -window, dtype=np.int64)
+        self._overrun_slot = 0
         self.duration_ns = None if config.duration_s is None else round(config.duration_s * 1e9)
         self.check_timeout_ns = round(config.check_timeout_s * 1e9)
         self._good = 0
@@ -62,7 +64,8 @@ class Sequencer:
             self.start_ns = timing.wake_ns
         elapsed = timing.wake_ns - self.start_ns
         if timing.overran:
-            self._last_overrun = timing.cycle
+            self._overruns[self._overrun_slot] = timing.cycle
+            self._overrun_slot = (self._overrun_slot + 1) % self._overruns.shape[0]
         if current is RuntimeState.CHECK and not self._posted_check:
             self._check(state, timing.cycle, elapsed)
         elif current is RuntimeState.READY and not self.config.read_only and not self._posted_stand:
@@ -85,7 +88,7 @@ class Sequencer:
     def _check(self, state: RobotState, cycle: int, elapsed_ns: int) -> None:
         if self._ready(state):
             self._good += 1
-            calm = cycle - self._last_overrun >= self.overrun_window_cycles
+            calm = cycle - int(self._overruns.min()) >= self.overrun_window_cycles
             if self._good >= self.config.check_cycles and calm:
                 self.safety.post(SafetyEvent.CHECKS_PASSED)
                 self._posted_check = True
@@ -121,8 +124,12 @@ class Sequencer:
             last = getattr(sensors, name).last_update_cycle
             if not 0 <= cycle - last <= self.stale_cycles:
                 parts.append(f"{name} {'never seen' if last < 0 else f'stale since cycle {last}'}")
-        if state.cycle - self._last_overrun < self.overrun_window_cycles:
-            parts.append(f"cycles still overrunning their deadline (last at {self._last_overrun})")
+        recent = int(np.count_nonzero(state.cycle - self._overruns < self.overrun_window_cycles))
+        if recent == self._overruns.shape[0]:
+            parts.append(
+                f"cycles still overrunning their deadline ({recent} or more within the last "
+                f"{self.overrun_window_cycles})"
+            )
         return "; ".join(parts) or "checks did not pass in time"
 
     def transition_list(self) -> list[tuple[int, RuntimeState, RuntimeState, SafetyEvent]]:

@@ -11,7 +11,9 @@ per-cycle methods only fill them (the protocol's hot-path encoder and decoder). 
   cycle's ``errors``, ``timeouts``, ``alerts`` (status packets) and ``round_trip_ns``;
 * :meth:`ChainMaster.read_hardware_error` — one Read of a motor's Hardware Error Status, when
   the frame says it newly reports the alert bit;
-* :meth:`ChainMaster.write` sends what the command mode asks (see its docstring).
+* :meth:`ChainMaster.write` queues what the command mode asks (see its docstring), written
+  in one go by :meth:`ChainMaster.send` or, followed by the next Sync Read, by
+  :meth:`ChainMaster.send_request`.
 """
 
 from __future__ import annotations
@@ -108,6 +110,12 @@ class ChainMaster:
         if isinstance(self.slot, slice):  # contiguous joints: copy into persistent views
             self._copies = tuple((src, dst[self.slot]) for src, dst in self._copies)
         self._goal = np.zeros(n, dtype=np.int64)
+        # Outgoing packets of one cycle: the (stuffed) goal Sync Write, torque on or off with
+        # zero goals, the Sync Read request.
+        capacity = 2 * (len(self._goal_zero) + n) + 2 * len(self._torque_on)
+        self._tx = bytearray(capacity + len(self.request.packet))
+        self._tx_view = memoryview(self._tx)
+        self._tx_len = 0
         self._bits = np.zeros(n, dtype=np.uint8)
         self.torque_on = False
         self._off_sent = False
@@ -116,10 +124,24 @@ class ChainMaster:
         self.errors = self.timeouts = self.alerts = 0
 
     # --- read -------------------------------------------------------------------------------
+    def _queue(self, packet: bytes | memoryview) -> None:
+        """Append ``packet`` to what :meth:`send` writes next (preallocated, no allocation)."""
+        start = self._tx_len
+        end = start + len(packet)
+        self._tx[start:end] = packet
+        self._tx_len = end
+
+    def send(self) -> None:
+        """Write the queued packets in one go (one wake-up of the chain's other end)."""
+        if self._tx_len:
+            self.transport.write(self._tx_view[: self._tx_len])
+            self._tx_len = 0
+
     def send_request(self) -> None:
-        """Drop stale input and send this cycle's Sync Read."""
+        """Drop stale input and send the queued packets and this cycle's Sync Read."""
         self.transport.flush_input()
-        self.transport.write(self.request.packet)
+        self._queue(self.request.packet)
+        self.send()
         self._sent_ns = self._now_ns()
 
     def _shortfall(self, got: int) -> int:
@@ -135,9 +157,15 @@ class ChainMaster:
         return min(pos - got, self._max_stuffing)
 
     def _read_replies(self, timeout_s: float) -> int:
-        """Read and decode the replies; returns the number of fresh motors."""
+        """Read and decode the replies; returns the number of fresh motors.
+
+        ``timeout_s == 0`` takes only the bytes already waiting (``min_size`` 0), so that a
+        serial port never sees another read timeout than the chain's own: a port
+        reconfigures itself (tcsetattr) on every change, which on a pty costs replies.
+        """
         size = self.reply_size
-        got = self.transport.read_into(self._first_read, size, timeout_s)
+        minimum = size if timeout_s > 0.0 else 0
+        got = self.transport.read_into(self._first_read, minimum, timeout_s)
         fresh = self.decoder.decode(self._rx, got)
         wanted = size
         n = len(self.layout.motors)
@@ -146,16 +174,17 @@ class ChainMaster:
             if need <= 0:
                 break
             wanted = got + need
-            timeout = self.timing.rest_timeout_s(need, self.baud_bps)
-            got += self.transport.read_into(self._rx_view[got:wanted], need, timeout)
+            got += self.transport.read_into(
+                self._rx_view[got:wanted], need if minimum else 0, timeout_s
+            )
             fresh = self.decoder.decode(self._rx, got)
         return fresh
 
     def receive(self, timeout_s: float | None = None) -> None:
         """Read this chain's replies into the frame; this cycle's counts (module docstring).
 
-        ``timeout_s`` [s] caps the wait (the master's deadline shared by all chains); the
-        chain's own :attr:`read_timeout_s` otherwise.
+        ``timeout_s`` [s] caps the wait (0: take what has arrived, the master's shared
+        deadline has passed); the chain's own :attr:`read_timeout_s` otherwise.
         """
         limit = self.read_timeout_s if timeout_s is None else min(timeout_s, self.read_timeout_s)
         fresh = self._read_replies(limit)
@@ -200,12 +229,14 @@ class ChainMaster:
         * DAMP: the same Sync Write of the (damping) goals; torque is left as it is.
         * TORQUE_OFF: goal 0 and Torque Enable 0 to every motor, once after torque was on (or
           at the first cycle); nothing in the cycles after.
+
+        The packets are queued: :meth:`send` (or :meth:`send_request`, with the next Sync
+        Read behind them) writes them.
         """
-        transport = self.transport
         if mode == CommandMode.TORQUE_OFF:
             if self.torque_on or not self._off_sent:
-                transport.write(self._goal_zero)
-                transport.write(self._torque_off)
+                self._queue(self._goal_zero)
+                self._queue(self._torque_off)
                 self.torque_on = False
                 self._off_sent = True
             return
@@ -213,8 +244,8 @@ class ChainMaster:
             values = goal_raw[self.slot]
         else:
             values = np.take(goal_raw, self.slot, out=self._goal)
-        transport.write(self._goal_encoder.encode(values))
+        self._queue(self._goal_encoder.encode(values))
         if mode == CommandMode.CURRENT and not self.torque_on:
-            transport.write(self._torque_on)
+            self._queue(self._torque_on)
             self.torque_on = True
             self._off_sent = False

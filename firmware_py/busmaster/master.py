@@ -8,8 +8,9 @@
   chain, else builds the per-chain cycle (:class:`~firmware_py.busmaster.chain.ChainMaster`)
   with timeouts from the wire-time model at the rate and return delays read back;
 * :meth:`DxlBusMaster.read` — every chain's Sync Read request goes out first, then the
-  replies are collected chain by chain (the chains' waits overlap: they share one deadline,
-  the longest chain's timeout from the start of the collection); with ``request_ahead``
+  replies are collected chain by chain (the chains' waits overlap; they share one deadline,
+  the longest chain's timeout from the start of the collection: a chain read after it has
+  passed takes only what has arrived); with ``request_ahead``
   the requests already went out at the end of the previous cycle and only the replies are
   collected (the round trip then spans the wait between the two cycles);
 * :meth:`DxlBusMaster.write` — the command by its mode (never a motor write when read-only),
@@ -28,12 +29,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from firmware_py.bus import BusError, ReplyTiming
+from firmware_py.bus import BusError, CorruptReplyError, DxlClient, NoReplyError, ReplyTiming
 from firmware_py.busmaster.chain import ALERT_UNREAD, ChainMaster
 from firmware_py.busmaster.config import BusMasterConfig
 from firmware_py.busmaster.errors import BusMasterConfigError, BusMasterError, StartupError
 from firmware_py.busmaster.frame import JointFrame
-from firmware_py.busmaster.layout import ChainLayout, chain_layouts
+from firmware_py.busmaster.layout import ChainLayout, MotorEntry, chain_layouts
 from firmware_py.busmaster.startup import ChainStart, start_chain, startup_client
 from firmware_py.runtime.state import ChainStatus, JointCommand, JointState
 from protocol.robot import RobotDescription
@@ -77,6 +78,7 @@ class DxlBusMaster:
         self.request_ahead = bool(self.config.request_ahead)
         self._requested = False
         self._read_window_ns = 0
+        self._timeouts_ns: tuple[int, ...] = ()
         #: Time the last :meth:`read` took [ns] (the cycle's wait for the buses).
         self.read_ns = 0
         self._now_ns = now_ns
@@ -117,7 +119,8 @@ class DxlBusMaster:
         self.chains = tuple(chains)
         self.frame = frame
         # One deadline for all chains' replies: the longest chain's timeout from the first read.
-        self._read_window_ns = round(max(c.read_timeout_s for c in chains) * 1e9)
+        self._timeouts_ns = tuple(round(c.read_timeout_s * 1e9) for c in chains)
+        self._read_window_ns = max(self._timeouts_ns)
         where = {m.joint_index: (c, k) for c in chains for k, m in enumerate(c.layout.motors)}
         self._joint_chain = tuple(where[j] for j in range(self.joint_count))
         return StartupReport(
@@ -154,7 +157,10 @@ class DxlBusMaster:
         start_ns = now()
         deadline_ns = start_ns + self._read_window_ns
         for k, chain in enumerate(self.chains):
-            chain.receive(max(0, deadline_ns - now()) * 1e-9)
+            # The chain's own timeout while the shared deadline allows it, else only what has
+            # arrived (the chain then reads without a timeout: see ChainMaster).
+            within = deadline_ns - now() >= self._timeouts_ns[k]
+            chain.receive(None if within else 0.0)
             chains.round_trip_ns[k] = chain.round_trip_ns
             if chain.errors:
                 chains.errors[k] += chain.errors
@@ -187,32 +193,56 @@ class DxlBusMaster:
             )
             for chain in self.chains:
                 chain.write(raw, mode)
-        if self.request_ahead:
+        if self.request_ahead:  # goals and the next request in one write per chain
             for chain in self.chains:
                 chain.send_request()
             self._requested = True
+        else:
+            for chain in self.chains:
+                chain.send()
 
     # --- after the loop -----------------------------------------------------------------
     def shutdown(self) -> tuple[str, ...]:
         """Torque off motor by motor, each confirmed by its status; the motors that did not.
 
-        Nothing is sent when read-only or before start-up. Returns one line per motor that did
-        not confirm (empty: every motor's torque is off).
+        A lost or corrupt status is tried again (``startup_attempts`` in all). Nothing is sent
+        when read-only or before start-up. Returns one line per motor that did not confirm
+        (empty: every motor's torque is off).
         """
-        if self.read_only or not self.started:
+        if not self.started:
+            return ()
+        if self._requested:  # take the replies of the last request ahead off the line first
+            for chain in self.chains:
+                chain.receive()
+            self._requested = False
+        if self.read_only:
             return ()
         failed = []
         for layout, transport in zip(self.layouts, self.transports, strict=True):
             client = startup_client(transport, self.config)
             for motor in layout.motors:
-                client.set_model(motor.dxl_id, motor.model)
-                try:
-                    client.torque(motor.dxl_id, False)
-                except BusError as exc:
-                    failed.append(f"chain {layout.name}: ID {motor.dxl_id} ({motor.joint}): {exc}")
+                problem = self._torque_off(client, motor)
+                if problem:
+                    failed.append(
+                        f"chain {layout.name}: ID {motor.dxl_id} ({motor.joint}): {problem}"
+                    )
         for chain in self.chains:
             chain.torque_on = False
         return tuple(failed)
+
+    def _torque_off(self, client: DxlClient, motor: MotorEntry) -> str:
+        """Torque Enable 0 to ``motor``, confirmed; ``""`` or what went wrong."""
+        client.set_model(motor.dxl_id, motor.model)
+        for attempt in range(self.config.startup_attempts):
+            try:
+                client.torque(motor.dxl_id, False)
+                return ""
+            except (NoReplyError, CorruptReplyError) as exc:
+                if attempt == self.config.startup_attempts - 1:
+                    return str(exc)
+            except BusError as exc:
+                return str(exc)
+        return "not attempted"
 
     # --- figures ------------------------------------------------------------------------
     def motor_counts(self) -> tuple[np.ndarray, np.ndarray]:

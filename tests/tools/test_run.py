@@ -90,6 +90,20 @@ SUBSCRIBER = textwrap.dedent(
 )
 
 
+from collections.abc import Callable  # noqa: E402 - only this helper needs it
+
+
+def pinned(cpu: int) -> Callable[[], None]:
+    """Run the child on one CPU (the simulator and the runtime each get their own core)."""
+    cpus = sorted(os.sched_getaffinity(0))
+
+    def pin() -> None:
+        if len(cpus) >= 2:
+            os.sched_setaffinity(0, {cpus[cpu]})
+
+    return pin
+
+
 def read_endpoints(process: subprocess.Popen[str]) -> dict[str, str]:
     assert process.stdout is not None
     lines = []
@@ -109,7 +123,12 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     server_cmd = [*STRIDER, "sim", "serve", "--robot", "--pty", "--can-pty", "--duration", "45"]
     with subprocess.Popen(
-        server_cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+        server_cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        preexec_fn=pinned(0),
     ) as server:
         try:
             endpoints = read_endpoints(server)
@@ -118,7 +137,12 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
             run_cmd += ["--duration", "5", "--zenoh-listen", endpoint, "--json"]
             records: list[bytes] = []
             with subprocess.Popen(
-                run_cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env
+                run_cmd,
+                stdout=subprocess.PIPE,
+                stderr=subprocess.PIPE,
+                text=True,
+                env=env,
+                preexec_fn=pinned(1),
             ) as runner:
                 time.sleep(1.0)  # start-up of the buses
                 watcher = subprocess.Popen(

@@ -23,10 +23,7 @@ class Loop:
 
     def __init__(self, **run: object) -> None:
         self.safety = Safety(JointLimits.uniform(20))
-        limits = SafetyConfig()
-        self.sequencer = Sequencer(
-            RunConfig(**run), self.safety, limits.sensor_stale_cycles, limits.overrun_window_cycles
-        )
+        self.sequencer = Sequencer(RunConfig(**run), self.safety, SafetyConfig())
         self.state = RobotState.create(20, 3)
         self.command = JointCommand.create(20)
         self.timing = CycleTiming()
@@ -79,13 +76,21 @@ def test_a_silent_motor_keeps_check_from_passing_and_the_timeout_names_it() -> N
     assert "imu never seen" in loop.sequencer.failure
 
 
-def test_start_up_overruns_keep_check_until_the_overrun_window_is_clean() -> None:
+def test_start_up_overruns_keep_check_until_few_are_left_in_the_overrun_window() -> None:
     loop = Loop(check_cycles=5)
     states = [loop.cycle(overran=k < 12) for k in range(400)]  # a slow start: 12 overruns
     ready = states.index(RuntimeState.READY)
     window = SafetyConfig().overrun_window_cycles
-    assert ready == 11 + window + 1  # a full window after the last overrun (cycle 11)
+    # fewer than 5 (half the storm count) left in the window once the one at cycle 8 (of
+    # cycles 1..12) has left it: passed at cycle 208, READY from the next (list index 208)
+    assert ready == 8 + window
     assert states[ready + 1] is RuntimeState.STAND and states[-1] is RuntimeState.STAND
+
+
+def test_occasional_overruns_do_not_hold_check() -> None:
+    loop = Loop(check_cycles=5)
+    states = [loop.cycle(overran=k % 50 == 0) for k in range(60)]  # 2 % of the cycles
+    assert RuntimeState.STAND in states
 
 
 def test_read_only_stays_ready_with_torque_off() -> None:

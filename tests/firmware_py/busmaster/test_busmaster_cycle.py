@@ -196,23 +196,26 @@ class RecordingTransport:
 
 
 def test_the_chains_share_one_read_deadline() -> None:
-    """Chain 2 and 3 only get what is left of the first chain's window, not a window each."""
+    """A chain read once the first chain's window is used up takes only what has arrived."""
     robot = EmulatedRobot(held=True)
     wires = [RecordingTransport(t) for t in robot.transports]
-    clock = {"ns": 0}
+    clock = {"ns": 0, "step": 0}
 
     def now_ns() -> int:
-        clock["ns"] += 500_000  # every look at the clock: 0.5 ms later
+        clock["ns"] += clock["step"]
         return clock["ns"]
 
     bus = DxlBusMaster(robot.description, wires, now_ns)
     bus.start()
-    for wire in wires:
-        wire.timeouts.clear()
     state = RobotState.create(20, 3)
-    bus.read(state.joints, state.chains, 0)
-    window = max(c.read_timeout_s for c in bus.chains)
-    first, second, third = (wire.timeouts[0] for wire in wires)
-    assert first == pytest.approx(min(window - 0.0005, bus.chains[0].read_timeout_s))
-    assert second < first and third < second
-    assert third == pytest.approx(window - 5 * 0.0005)  # 5 clock reads after the deadline
+    for step_ns, expected in ((0, "own"), (250_000, "zero")):
+        clock["step"] = step_ns  # every look at the clock: this much later
+        for wire in wires:
+            wire.timeouts.clear()
+        bus.read(state.joints, state.chains, 0)
+        first, second, third = (wire.timeouts[0] for wire in wires)
+        assert first == bus.chains[0].read_timeout_s
+        if expected == "own":  # the clock stands still (lockstep): every chain its own timeout
+            assert (second, third) == (bus.chains[1].read_timeout_s, bus.chains[2].read_timeout_s)
+        else:  # 0.25 ms per clock read: chain 2 is read with less than its timeout left
+            assert (second, third) == (0.0, 0.0)
