@@ -20,7 +20,6 @@ from protocol.robot import RobotDescription, load_robot_description, urdf_from_d
 from sim_bus.errors import SimBusError
 from sim_bus.plant.body import BASE, RobotBody, whole_body_com
 from sim_bus.plant.config import PlantConfig
-from sim_bus.plant.frames import rotation_from_quaternion
 from sim_bus.plant.joints import JointArrays, PlantJoint
 from sim_bus.plant.sensing import (
     ContactPoint,
@@ -28,7 +27,7 @@ from sim_bus.plant.sensing import (
     ImuReading,
     center_of_pressure,
     contact_points,
-    foot_on_leg_wrench,
+    foot_on_leg_wrench_floats,
 )
 from sim_bus.plant.terrain import Terrain, flat_ground
 from sim_bus.plant.world import (
@@ -105,11 +104,11 @@ class Plant:
         self._link_names = {index: name for name, index in self.body.link_index.items()}
         self._foot_links = {foot.side: foot.link for foot in self.description.feet}
         self._imu_index = self.body.link_index[self.description.imu.frame]
-        self._ft_joints: dict[str, tuple[int, np.ndarray]] = {}
+        self._ft_joints: dict[str, tuple[int, tuple[float, ...]]] = {}
         for foot in self.description.feet:
             sensor = self.description.ft_sensor(foot.ft_sensor)
             child = self.body.link_index[sensor.frame]
-            com = np.asarray(self.body.local_inertial_pos[child + 1])
+            com = tuple(self.body.local_inertial_pos[child + 1])
             self._ft_joints[foot.side] = (self.body.joint_index[sensor.joint], com)
         positions = standing_joint_positions(self.description, self.config, self.rng)
         spawn_standing(self.body, self.terrain, self.config, positions)
@@ -290,6 +289,11 @@ class Plant:
     def ft_wrench(self, side: str) -> tuple[np.ndarray, np.ndarray]:
         """Ankle F/T of foot ``side``: force [N] and torque [N m] the foot exerts on the leg,
         at the sensor frame origin, in sensor axes (+z up the leg; standing: ~ +m g / 2)."""
+        force, torque = self.ft_wrench_floats(side)
+        return np.array(force), np.array(torque)
+
+    def ft_wrench_floats(self, side: str) -> tuple[Vector3, Vector3]:
+        """:meth:`ft_wrench` as tuples of floats (the sensor nodes' hot path)."""
         sensor = self._ft_joints.get(side)
         if sensor is None:
             self._foot_link(side)  # raises: no such foot
@@ -297,16 +301,19 @@ class Plant:
         joint, com = sensor
         body = self.body
         reading = pybullet.getJointState(body.body_id, joint, physicsClientId=body.client_id)[2]
-        force, torque = np.empty(3), np.empty(3)
-        foot_on_leg_wrench(reading, com, force, torque)
-        return force, torque
+        return foot_on_leg_wrench_floats(reading, com)
 
     def imu(self) -> ImuReading:
         """Ideal IMU: angular velocity and specific force in IMU axes, orientation (the IMU
         frame's state read at the last step, reset or teleport)."""
         _, quaternion, _, omega = self._imu_state
-        rotation = rotation_from_quaternion(quaternion)
-        return self._imu.reading(rotation, omega, quaternion)
+        return self._imu.reading(quaternion, omega)
+
+    def imu_floats(self) -> tuple[Vector3, Vector3, tuple[float, ...]]:
+        """:meth:`imu` as tuples: angular velocity, specific force, quaternion (x, y, z, w)."""
+        _, quaternion, _, omega = self._imu_state
+        gyro, force = self._imu.reading_floats(quaternion, omega)
+        return gyro, force, tuple(quaternion)
 
     def _foot_link(self, side: str) -> str:
         if side not in self._foot_links:

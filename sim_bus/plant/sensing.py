@@ -17,6 +17,10 @@ IMU. Angular velocity and specific force in IMU axes, orientation imu -> world (
 The specific force is f = R^T (a - g) with a the finite difference of the IMU origin's world
 velocity over one physics step and g = (0, 0, -9.81): at rest f = (0, 0, +9.81) in a level
 IMU, as an accelerometer reads.
+
+Both are computed on plain floats (the sensor nodes sample them every 2 ms): the F/T wrench
+with exactly the operations of :func:`foot_on_leg_wrench`, the IMU's R^T products as sums in
+a fixed order (within an ulp of a BLAS matrix product).
 """
 
 from __future__ import annotations
@@ -105,6 +109,16 @@ def foot_on_leg_wrench(
     np.negative(moment_about_origin, out=torque_out)
 
 
+def foot_on_leg_wrench_floats(
+    reading: Sequence[float], child_com_in_link_m: Sequence[float]
+) -> tuple[Vector3, Vector3]:
+    """:func:`foot_on_leg_wrench` on floats: ``(force, torque)`` as tuples, the same values."""
+    fx, fy, fz, mx, my, mz = reading[0:6]
+    cx, cy, cz = child_com_in_link_m
+    moment = (mx + (cy * fz - cz * fy), my + (cz * fx - cx * fz), mz + (cx * fy - cy * fx))
+    return (-fx, -fy, -fz), (-moment[0], -moment[1], -moment[2])
+
+
 @dataclass(frozen=True)
 class ImuReading:
     """Ideal IMU output (no noise, no bias)."""
@@ -141,18 +155,37 @@ class ImuDifferentiator:
         self.acceleration_in_world = ((vx - px) / dt, (vy - py) / dt, (vz - pz) / dt)
         self.previous_velocity = (float(vx), float(vy), float(vz))
 
-    def reading(
-        self,
-        rotation_imu_to_world: np.ndarray,
-        angular_velocity_in_world: Sequence[float],
-        quaternion_xyzw: Sequence[float],
-    ) -> ImuReading:
-        """The IMU reading for the current state."""
+    def reading_floats(
+        self, quaternion_xyzw: Sequence[float], angular_velocity_in_world: Sequence[float]
+    ) -> tuple[Vector3, Vector3]:
+        """``(angular velocity, specific force)`` in IMU axes for the current state."""
+        x, y, z, w = quaternion_xyzw
+        # Columns of R (imu -> world), as frames.rotation_from_quaternion writes its rows.
+        c0 = (1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + z * w), 2.0 * (x * z - y * w))
+        c1 = (2.0 * (x * y - z * w), 1.0 - 2.0 * (x * x + z * z), 2.0 * (y * z + x * w))
+        c2 = (2.0 * (x * z + y * w), 2.0 * (y * z - x * w), 1.0 - 2.0 * (x * x + y * y))
         (ax, ay, az), (gx, gy, gz) = self.acceleration_in_world, self.gravity_in_world
-        transposed = rotation_imu_to_world.T
-        specific_force = transposed @ np.array((ax - gx, ay - gy, az - gz))
+        dx, dy, dz = ax - gx, ay - gy, az - gz
+        wx, wy, wz = angular_velocity_in_world
+        omega = (
+            c0[0] * wx + c0[1] * wy + c0[2] * wz,
+            c1[0] * wx + c1[1] * wy + c1[2] * wz,
+            c2[0] * wx + c2[1] * wy + c2[2] * wz,
+        )
+        force = (
+            c0[0] * dx + c0[1] * dy + c0[2] * dz,
+            c1[0] * dx + c1[1] * dy + c1[2] * dz,
+            c2[0] * dx + c2[1] * dy + c2[2] * dz,
+        )
+        return omega, force
+
+    def reading(
+        self, quaternion_xyzw: Sequence[float], angular_velocity_in_world: Sequence[float]
+    ) -> ImuReading:
+        """The IMU reading for the current state (:meth:`reading_floats` as arrays)."""
+        omega, force = self.reading_floats(quaternion_xyzw, angular_velocity_in_world)
         return ImuReading(
-            angular_velocity_in_imu_rad_s=transposed @ np.asarray(angular_velocity_in_world),
-            specific_force_in_imu_m_s2=specific_force,
+            angular_velocity_in_imu_rad_s=np.array(omega),
+            specific_force_in_imu_m_s2=np.array(force),
             quaternion_imu_to_world_xyzw=np.array(quaternion_xyzw, dtype=float),
         )

@@ -19,11 +19,11 @@ and the quaternion is reordered from the plant's (x, y, z, w) to the nodes' (w, 
 
 from __future__ import annotations
 
-import numpy as np
-
 from protocol import tables
 from sim_bus.joint import Joint
-from sim_bus.plant import ImuReading, Plant
+from sim_bus.plant import Plant
+
+Vector = tuple[float, ...]
 
 
 class MotorJoint:
@@ -71,60 +71,62 @@ class MotorJoint:
 
 
 class PlantImu:
-    """The plant's ideal IMU as :class:`sim_bus.sensors.ImuTruth` (read once per step)."""
+    """The plant's ideal IMU as :class:`sim_bus.sensors.ImuTruth` (read once per step, as
+    tuples of floats)."""
 
     def __init__(self, plant: Plant) -> None:
         self._plant = plant
         self._step = -1
-        self._reading: ImuReading | None = None
-        self._wxyz = np.zeros(4)
+        self._gyro: Vector = (0.0, 0.0, 0.0)
+        self._accel: Vector = (0.0, 0.0, 0.0)
+        self._wxyz: Vector = (1.0, 0.0, 0.0, 0.0)
 
-    def _read(self) -> ImuReading:
+    def _read(self) -> None:
         step = self._plant.step_count
-        if self._reading is None or step != self._step:
-            self._reading = self._plant.imu()
+        if step != self._step:
+            self._gyro, self._accel, (x, y, z, w) = self._plant.imu_floats()
             self._step = step
-            xyzw = self._reading.quaternion_imu_to_world_xyzw
-            self._wxyz[0] = xyzw[3]
-            self._wxyz[1:] = xyzw[:3]
-        return self._reading
+            self._wxyz = (w, x, y, z)
 
-    def angular_velocity_in_imu_rad_s(self) -> np.ndarray:
+    def angular_velocity_in_imu_rad_s(self) -> Vector:
         """Angular velocity in IMU axes [rad/s]."""
-        return self._read().angular_velocity_in_imu_rad_s
+        self._read()
+        return self._gyro
 
-    def specific_force_in_imu_m_s2(self) -> np.ndarray:
+    def specific_force_in_imu_m_s2(self) -> Vector:
         """Specific force in IMU axes [m/s^2] (+g up at rest)."""
-        return self._read().specific_force_in_imu_m_s2
+        self._read()
+        return self._accel
 
-    def orientation_imu_in_world_wxyz(self) -> np.ndarray:
+    def orientation_imu_in_world_wxyz(self) -> Vector:
         """Quaternion IMU -> world, (w, x, y, z)."""
         self._read()
         return self._wxyz
 
 
 class PlantWrench:
-    """One ankle F/T sensor of the plant as :class:`sim_bus.sensors.WrenchSource`."""
+    """One ankle F/T sensor of the plant as :class:`sim_bus.sensors.WrenchSource` (read once
+    per step, as tuples of floats)."""
 
     def __init__(self, plant: Plant, side: str) -> None:
         self._plant = plant
         self.side = side
         self._step = -1
-        self._force = np.zeros(3)
-        self._torque = np.zeros(3)
+        self._force: Vector = (0.0, 0.0, 0.0)
+        self._torque: Vector = (0.0, 0.0, 0.0)
 
     def _read(self) -> None:
         step = self._plant.step_count
         if step != self._step:
-            self._force, self._torque = self._plant.ft_wrench(self.side)
+            self._force, self._torque = self._plant.ft_wrench_floats(self.side)
             self._step = step
 
-    def force_in_sensor_n(self) -> np.ndarray:
+    def force_in_sensor_n(self) -> Vector:
         """Force of the foot on the leg, sensor axes [N]."""
         self._read()
         return self._force
 
-    def torque_in_sensor_nm(self) -> np.ndarray:
+    def torque_in_sensor_nm(self) -> Vector:
         """Torque of the foot on the leg about the sensor origin, sensor axes [N m]."""
         self._read()
         return self._torque

@@ -84,6 +84,14 @@ class FaultInjector:
 
     def apply(self, arbitration_id: int, data: bytearray) -> bool:
         """Apply this frame's faults to ``data`` in place; False if it must not be sent."""
+        config = self.config
+        if not (
+            self._drops
+            or self._corruptions
+            or config.drop_probability > 0.0
+            or config.corrupt_probability > 0.0
+        ):
+            return True  # nothing requested, nothing random: what the checks below conclude
         if self._take(self._drops, arbitration_id) or self._chance(self.config.drop_probability):
             self.dropped += 1
             return False

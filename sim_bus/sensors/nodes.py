@@ -29,9 +29,9 @@ from protocol.can import (
     IMU_SPECIFIC_FORCE,
     FrameLayout,
     Sensor,
-    encoder_for,
     value_count,
 )
+from sim_bus.sensors.encoding import fast_encoder_for
 from sim_bus.sensors.errors import SensorSimError
 from sim_bus.sensors.faults import FaultInjector
 from sim_bus.sensors.noise import FtNoise, ImuNoise, OrientationNoise, VectorNoise
@@ -67,17 +67,21 @@ class NodeTiming:
 
 
 class _Stream:
-    """One frame ID of a node: its layout, encoder, reused message and rolling counter."""
+    """One frame ID of a node: its layout, encoder, reused message and rolling counter;
+    ``last`` holds the SI values of the last sample (``values`` shows them on request)."""
 
-    __slots__ = ("counter", "encode", "layout", "message", "values")
+    __slots__ = ("aid", "counter", "data", "encode", "last", "layout", "message", "values")
 
     def __init__(self, layout: FrameLayout) -> None:
         self.layout = layout
-        self.encode = encoder_for(layout)
+        self.aid = layout.arbitration_id
+        self.encode = fast_encoder_for(layout)
         self.values = np.zeros(value_count(layout))
+        self.last: tuple[float, ...] = tuple(self.values.tolist())
         self.message = can.Message(
             arbitration_id=layout.arbitration_id, is_extended_id=False, data=bytearray(8)
         )
+        self.data = self.message.data
         self.counter = 0
 
 
@@ -108,12 +112,20 @@ class SensorNode(ABC):
         """The SI values (noise included) last encoded under ``arbitration_id``."""
         for stream in self._streams:
             if stream.layout.arbitration_id == arbitration_id:
+                stream.values[:] = stream.last
                 return stream.values
         raise SensorSimError(f"{self.name} sends no frame 0x{arbitration_id:03X}")
 
     @abstractmethod
     def _sample(self) -> None:
-        """Write this sample's SI values, noise included, into every stream's ``values``."""
+        """Put this sample's SI values, noise included, into every stream's ``last``."""
+
+    def _normals(self, count: int, rng: np.random.Generator, out: np.ndarray) -> list[float]:
+        """The ``count`` standard normals of one sample, drawn in one call (none: no draw)."""
+        if not count:
+            return []
+        rng.standard_normal(out=out)
+        return out.tolist()
 
     def tick(self, physics_tick: int) -> int:
         """Advance to ``physics_tick``; sample and send if it is a send tick. Frames sent."""
@@ -121,22 +133,22 @@ class SensorNode(ABC):
             return 0
         self._sample()
         sent = 0
+        faults, send, tap = self.faults, self._send, self._tap
         for stream in self._streams:
-            aid = stream.layout.arbitration_id
-            data = stream.message.data
-            if stream.encode(stream.layout, stream.values, stream.counter, data):
+            aid, data = stream.aid, stream.data
+            if stream.encode(stream.layout, stream.last, stream.counter, data):
                 self.saturated_frames += 1
-            if self.faults is None or self.faults.apply(aid, data):
+            if faults is None or faults.apply(aid, data):
                 try:
-                    self._send(stream.message)
+                    send(stream.message)
                 except can.CanError as exc:
                     raise SensorSimError(
                         f"{self.name}: cannot send frame 0x{aid:03X}: {exc}"
                     ) from exc
                 sent += 1
-                if self._tap is not None:
-                    self._tap(aid, bytes(data))
-            if self.faults is None or not self.faults.counter_frozen(aid):
+                if tap is not None:
+                    tap(aid, bytes(data))
+            if faults is None or not faults.counter_frozen(aid):
                 stream.counter = (stream.counter + 1) % COUNTER_MODULO
         self.frames_sent += sent
         return sent
@@ -170,6 +182,10 @@ class ImuNode(SensorNode):
         self._orientation_noise = OrientationNoise(
             noise.orientation_std_rad, noise.orientation_bias_std_rad, rng
         )
+        self._rng = rng
+        accel_at = self._gyro_noise.draws
+        self._at = (accel_at, accel_at + self._accel_noise.draws)
+        self._draws = np.zeros(self._at[1] + self._orientation_noise.draws)
 
     @property
     def angular_velocity_bias_rad_s(self) -> np.ndarray:
@@ -182,13 +198,18 @@ class ImuNode(SensorNode):
         return self._accel_noise.bias
 
     def _sample(self) -> None:
-        gyro, accel, orientation = (stream.values for stream in self._streams)
-        gyro[:] = self._truth.angular_velocity_in_imu_rad_s()
-        accel[:] = self._truth.specific_force_in_imu_m_s2()
-        orientation[:] = self._truth.orientation_imu_in_world_wxyz()
-        self._gyro_noise.apply(gyro)
-        self._accel_noise.apply(accel)
-        self._orientation_noise.apply(orientation)
+        truth = self._truth
+        gx, gy, gz = truth.angular_velocity_in_imu_rad_s()
+        ax, ay, az = truth.specific_force_in_imu_m_s2()
+        w, x, y, z = truth.orientation_imu_in_world_wxyz()
+        normals = self._normals(len(self._draws), self._rng, self._draws)
+        accel_at, orientation_at = self._at
+        gyro, accel, orientation = self._streams
+        gyro.last = self._gyro_noise.add(float(gx), float(gy), float(gz), normals, 0)
+        accel.last = self._accel_noise.add(float(ax), float(ay), float(az), normals, accel_at)
+        orientation.last = self._orientation_noise.perturb(
+            (float(w), float(x), float(y), float(z)), normals, orientation_at
+        )
 
 
 class FtNode(SensorNode):
@@ -216,6 +237,8 @@ class FtNode(SensorNode):
         self._source = source
         self._force_noise = VectorNoise(noise.force_std_n, noise.force_bias_std_n, rng)
         self._torque_noise = VectorNoise(noise.torque_std_nm, noise.torque_bias_std_nm, rng)
+        self._rng = rng
+        self._draws = np.zeros(self._force_noise.draws + self._torque_noise.draws)
 
     @property
     def force_bias_n(self) -> np.ndarray:
@@ -228,8 +251,11 @@ class FtNode(SensorNode):
         return self._torque_noise.bias
 
     def _sample(self) -> None:
-        force, torque = (stream.values for stream in self._streams)
-        force[:] = self._source.force_in_sensor_n()
-        torque[:] = self._source.torque_in_sensor_nm()
-        self._force_noise.apply(force)
-        self._torque_noise.apply(torque)
+        fx, fy, fz = self._source.force_in_sensor_n()
+        tx, ty, tz = self._source.torque_in_sensor_nm()
+        normals = self._normals(len(self._draws), self._rng, self._draws)
+        force, torque = self._streams
+        force.last = self._force_noise.add(float(fx), float(fy), float(fz), normals, 0)
+        torque.last = self._torque_noise.add(
+            float(tx), float(ty), float(tz), normals, self._force_noise.draws
+        )

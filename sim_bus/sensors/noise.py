@@ -4,6 +4,10 @@ The bias is drawn once from the node's generator when the node is built (a turn-
 noise at every sample, always in the same order, so a seed fixes every value the node sends.
 A standard deviation of zero draws nothing. Default magnitudes are those of a MEMS IMU (BMI088
 class) at a 500 Hz sample rate and a strain-gauge six-axis F/T sensor (ATI Mini45 class).
+
+``apply`` works in place on arrays. The nodes use ``add`` / ``perturb``: the same operations on
+plain floats, with the sample's normals drawn by the node in one call from the same generator
+(a generator fills an array with exactly the numbers successive draws give).
 """
 
 from __future__ import annotations
@@ -58,6 +62,8 @@ class VectorNoise:
         self.bias = rng.normal(0.0, bias_std, 3) if bias_std > 0.0 else np.zeros(3)
         self._rng = rng
         self._draw = np.zeros(3)
+        #: Normals one sample draws (3, or none with ``std`` 0).
+        self.draws = 3 if std > 0.0 else 0
 
     def apply(self, values: np.ndarray) -> None:
         """``values += bias + noise`` (same unit as ``std``)."""
@@ -66,6 +72,17 @@ class VectorNoise:
             self._rng.standard_normal(out=self._draw)
             self._draw *= self.std
             values += self._draw
+
+    def add(
+        self, x: float, y: float, z: float, normals: list[float], at: int
+    ) -> tuple[float, float, float]:
+        """:meth:`apply` on ``(x, y, z)``, the noise being ``normals[at:at + 3]``."""
+        b0, b1, b2 = self.bias.tolist()
+        x, y, z = x + b0, y + b1, z + b2
+        if self.draws:
+            std = self.std
+            x, y, z = x + normals[at] * std, y + normals[at + 1] * std, z + normals[at + 2] * std
+        return x, y, z
 
 
 def quaternion_multiply(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> None:
@@ -99,6 +116,34 @@ class OrientationNoise:
         self._delta = np.zeros(4)
         self._true = np.zeros(4)
         self.active = std > 0.0 or bias_std > 0.0
+
+    @property
+    def draws(self) -> int:
+        """Normals one sample draws."""
+        return self._error.draws if self.active else 0
+
+    def perturb(
+        self, q: tuple[float, float, float, float], normals: list[float], at: int
+    ) -> tuple[float, float, float, float]:
+        """:meth:`apply` on ``q = (w, x, y, z)``, the noise being ``normals[at:at + 3]``."""
+        if not self.active:
+            return q
+        rx, ry, rz = self._error.add(0.0, 0.0, 0.0, normals, at)
+        rotation = self._rotation
+        rotation[0], rotation[1], rotation[2] = rx, ry, rz
+        angle = math.sqrt(float(rotation @ rotation))
+        bw = math.cos(0.5 * angle)
+        scale = math.sin(0.5 * angle) / angle if angle > 1e-12 else 0.5
+        bx, by, bz = rx * scale, ry * scale, rz * scale
+        aw, ax, ay, az = q
+        product = self._true  # the perturbed quaternion, before normalising
+        product[0] = aw * bw - ax * bx - ay * by - az * bz
+        product[1] = aw * bx + ax * bw + ay * bz - az * by
+        product[2] = aw * by - ax * bz + ay * bw + az * bx
+        product[3] = aw * bz + ax * by - ay * bx + az * bw
+        norm = math.sqrt(float(product @ product))
+        w, x, y, z = product.tolist()
+        return w / norm, x / norm, y / norm, z / norm
 
     def apply(self, wxyz: np.ndarray) -> None:
         """Perturb ``wxyz`` in place."""

@@ -8,6 +8,7 @@ import pytest
 from sim_bus.errors import SimBusError
 from sim_bus.plant import Plant
 from sim_bus.plant.frames import rotation_from_quaternion
+from sim_bus.plant.sensing import foot_on_leg_wrench
 
 
 def moving(plant: Plant) -> None:
@@ -46,11 +47,32 @@ def test_imu_reading_is_the_frame_state_after_the_step() -> None:
         rotation = rotation_from_quaternion(quaternion)
         gravity = np.array([0.0, 0.0, -plant.config.gravity_m_s2])
         acceleration = (velocity - before) / plant.config.time_step_s
-        assert np.array_equal(reading.angular_velocity_in_imu_rad_s, rotation.T @ omega)
-        assert np.array_equal(
-            reading.specific_force_in_imu_m_s2, rotation.T @ (acceleration - gravity)
+        # The R^T products are float sums: within an ulp or so of numpy's matrix product.
+        exact = {"rtol": 1e-14, "atol": 1e-14}
+        assert np.allclose(reading.angular_velocity_in_imu_rad_s, rotation.T @ omega, **exact)
+        assert np.allclose(
+            reading.specific_force_in_imu_m_s2, rotation.T @ (acceleration - gravity), **exact
         )
         assert np.array_equal(reading.quaternion_imu_to_world_xyzw, quaternion)
+        gyro, force, xyzw = plant.imu_floats()
+        assert gyro == tuple(reading.angular_velocity_in_imu_rad_s.tolist())
+        assert force == tuple(reading.specific_force_in_imu_m_s2.tolist())
+        assert xyzw == tuple(quaternion.tolist())
+
+
+def test_ft_wrench_floats_equal_the_array_computation() -> None:
+    with Plant() as plant:
+        moving(plant)
+        for side in ("left", "right"):
+            sensor = plant.description.ft_sensor(plant.description.foot(side).ft_sensor)
+            joint = plant.body.joint_index[sensor.joint]
+            reading = plant.client.getJointState(plant.body.body_id, joint)[2]
+            com = np.asarray(plant.body.local_inertial_pos[plant.body.link_index[sensor.frame] + 1])
+            force, torque = np.empty(3), np.empty(3)
+            foot_on_leg_wrench(reading, com, force, torque)
+            got_force, got_torque = plant.ft_wrench(side)
+            assert np.array_equal(got_force, force) and np.array_equal(got_torque, torque)
+            assert np.abs(force).max() > 0.0
 
 
 def test_ft_wrench_of_an_unknown_foot_names_the_feet() -> None:
