@@ -1,0 +1,87 @@
+"""``strider sim walk``: the walking controller through the whole stack, in lockstep."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:  # for annotations only: the top level imports the standard library alone
+    from tools.sim_walk.config import SimWalkConfig
+
+NAME = ("sim", "walk")
+HELP = (
+    "walk the simulated robot through the whole stack (Protocol 2.0 buses, CAN sensors, 200 Hz "
+    "runtime, estimator, planner, controller) on the paper's bricks, optionally pushed"
+)
+
+EPILOG = """\
+sequence: start-up (ping, models, settings), CHECK, STAND (torque on; the pelvis hangs in the
+simulator's harness while the estimator learns its gyro bias, then is let go), the operator's
+WALK, the steps, rest, stop (SAFE -> OFF). Pushes act on the pelvis: WHEN in seconds counts from
+the walk command (the controller settles 0.5 s in double support first); sK:P from the moment
+the controller's gait schedule entered step K's single support, plus P x the nominal 0.6 s.
+A fall: pelvis below 0.6 z_c, trunk tilt past 45 deg, a link other than a foot on the terrain,
+or the runtime leaving WALK by itself (a safety fault such as FALL or JOINT_LIMIT).
+--out DIR writes walk.mcap (read it with strider plot), summary.json and the figures
+top_view.png (footholds, CoM, DCM, CoP, pushes), dcm_cop_time.png, step_durations.png,
+joint_currents.png, cycle_timing.png.
+"""
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.epilog = EPILOG
+    parser.add_argument("--timing", choices=("fixed", "optimized"), default="optimized",
+                        help="fixed: eq. 5 at nominal timing; optimized: eq. 7 every 100 ms "
+                        "and on a detected push (default)")
+    parser.add_argument("--push", action="append", metavar="SPEC", default=[],
+                        help="FORCE@WHEN[:DIR][/DURATION], e.g. 100@s3:0.5:x/0.1 (repeatable)")
+    parser.add_argument("--steps", type=int, default=11, help="steps in the plan (default 11)")
+    parser.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
+    parser.add_argument("--out", metavar="DIR", default=None,
+                        help="write the recording, summary.json and the figures into DIR")
+
+
+def walk_config(timing: str, pushes: list[str], steps: int, seed: int) -> SimWalkConfig:
+    """The walk the flags describe (shared with ``sim table1`` and ``sim sweep``)."""
+    import dataclasses
+
+    from firmware_py.lipsim.config import Timing
+    from firmware_py.walking.config import WalkingConfig
+    from tools.commands.lip_walk import lip_push
+    from tools.errors import CliError
+    from tools.push_spec import parse_pushes
+    from tools.sim_walk.config import SimWalkConfig
+
+    if steps < 1:
+        raise CliError(f"--steps: must be >= 1, got {steps}")
+    specs = parse_pushes(pushes)
+    for spec in specs:
+        step = getattr(spec.onset, "step", None)
+        if step is not None and step > steps:
+            raise CliError(f"--push {spec.text!r}: step {step} is past the last step {steps}")
+    walking = WalkingConfig(timing=Timing(timing))
+    walking = dataclasses.replace(walking, gait=dataclasses.replace(walking.gait,
+                                                                    step_count=steps))
+    return SimWalkConfig(walking=walking, seed=seed, pushes=tuple(lip_push(s) for s in specs))
+
+
+def run(args: argparse.Namespace) -> int:
+    from sim_bus.robot.stdio import c_stdout_to_stderr
+    from tools.sim_walk.output import write_outputs
+    from tools.sim_walk.run import run_sim_walk
+
+    config = walk_config(args.timing, args.push, args.steps, args.seed)
+    human = sys.stderr if args.json else sys.stdout
+    with c_stdout_to_stderr():
+        walk = run_sim_walk(config)
+        paths = write_outputs(walk, config, args.out) if args.out is not None else []
+    print(walk.result.text(), file=human)
+    for path in paths:
+        print(f"wrote {path}", file=human)
+    if args.json:
+        print(json.dumps(walk.result.as_json()))
+    return 0

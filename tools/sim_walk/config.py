@@ -1,0 +1,91 @@
+"""Configuration of one whole-stack walk (frozen, SI defaults) and the terrain it walks on.
+
+``SimWalkConfig()`` is the paper's experiment: 11 steps of 0.15 m on the bricks, optimized
+timing, no push, seed 0. The simulated robot is the default :class:`RobotSimConfig` (noise on,
+encoder quantisation on, 4 Mbit/s chains, sensors at 500 Hz) with the bricks of the walk's
+footstep plan and ``initial_joint_noise_rad`` of seeded noise on the standing posture at spawn
+(the direct harness's 0.003 rad).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+
+from firmware_py.lipsim.config import Push, Timing
+from firmware_py.walking.config import WalkingConfig
+from sim_bus.plant import Terrain, brick_terrain, paper_footholds
+from sim_bus.robot import RobotSimConfig
+
+#: Seeded noise on the standing posture at spawn [rad, 1 sigma] (the direct harness's).
+INITIAL_JOINT_NOISE_RAD = 0.003
+BRICK_HEIGHT_M = 0.05
+
+
+@dataclass(frozen=True)
+class SimWalkConfig:
+    """One ``strider sim walk``.
+
+    Attributes:
+        walking: the walking controller's configuration (timing mode, gait, gains).
+        seed: seeds the simulator (spawn posture, motor and sensor noise).
+        pushes: pushes on the pelvis; an onset by time counts from the walk's start (the
+            first cycle of the walking controller, which then settles ``walking.settle_s`` in
+            double support before the first transfer), an onset ``sK:P`` from the start of
+            step K's single support as the controller's gait schedule entered it, plus P times
+            the nominal single support.
+        harness_s: the pelvis hangs in the simulator's harness (``hold_base="always"``) until
+            the runtime has run this long and is in STAND (torque on) [s]: the estimator's
+            attitude filter learns the gyro bias while the robot is still
+            (``AttitudeConfig.startup_s``, 0.5 s), as on a gantry; then the glue lets go.
+        stand_s: time standing on the bricks (standing controller, harness released) before
+            the operator's walk command [s].
+        rest_s: time at rest after the last step before the operator stop [s].
+        landing_check_delay_s: a landed sole is compared with its brick this long after the
+            touchdown [s].
+        fall_height_fraction: fall when the pelvis is lower than this fraction of the LIP
+            height above the support [-] (also: trunk tilt past ``fall_tilt_deg``, or any link
+            but a sole touching the terrain).
+        fall_tilt_deg: see above [deg].
+        sim: the simulated robot (terrain is always the walk's bricks).
+        brick_height_m: height of the bricks [m].
+        telemetry: capture every telemetry record (for the MCAP file and the plots).
+    """
+
+    walking: WalkingConfig = field(default_factory=WalkingConfig)
+    seed: int = 0
+    pushes: tuple[Push, ...] = ()
+    harness_s: float = 1.0
+    stand_s: float = 0.5
+    rest_s: float = 1.0
+    landing_check_delay_s: float = 0.1
+    fall_height_fraction: float = 0.6
+    fall_tilt_deg: float = 45.0
+    sim: RobotSimConfig = field(
+        default_factory=lambda: RobotSimConfig(initial_joint_noise_rad=INITIAL_JOINT_NOISE_RAD,
+                                               hold_base="always")
+    )
+    brick_height_m: float = BRICK_HEIGHT_M
+    telemetry: bool = True
+
+    @property
+    def timing(self) -> Timing:
+        return self.walking.timing
+
+    def with_timing(self, timing: Timing) -> SimWalkConfig:
+        """The same walk with another timing mode."""
+        return dataclasses.replace(self, walking=dataclasses.replace(self.walking, timing=timing))
+
+    def budget_s(self) -> float:
+        """The longest the walk may take from the walk command to rest [s]."""
+        w, g = self.walking, self.walking.gait
+        return (w.settle_s + g.initial_transfer_s + self.rest_s + 0.5
+                + g.step_count * (g.single_support_max_s + g.double_support_s + 0.1))
+
+
+def walk_terrain(config: SimWalkConfig) -> Terrain:
+    """The bricks under the walk's footholds (the footstep plan's own layout)."""
+    gait = config.walking.gait
+    footholds = paper_footholds(gait.step_count, gait.step_length_m, gait.step_width_m,
+                                "left" if gait.first_swing_left else "right")
+    return brick_terrain(footholds, config.brick_height_m)
