@@ -142,7 +142,7 @@ class AnkleConfig:
         min_force_n: below this desired normal force the foot gets no CoP feedback [N].
     """
 
-    cop_gain: float = 0.0
+    cop_gain: float = 0.15
     cop_error_limit_m: float = 0.04
     min_force_n: float = 80.0
 

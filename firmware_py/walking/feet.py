@@ -4,8 +4,10 @@ At the start both soles are latched where the kinematics put them; at every touc
 landed sole is latched where it is, not where it was aimed, so the stance legs' references do
 not fight the contact (a few millimetres of landing error would otherwise become hundreds of
 newtons between the legs). A new single support starts a swing from the lifted sole's latch to
-its next foothold (at the support height), a re-timed step plan re-times it, and once the sole
-has reached its brick the schedule is told (a contact then ends the step). The support region
+its next foothold (at the support height), a re-timed step plan re-times it (and when the plan
+asks for a later touchdown than the moving foot can still make without passing its brick, the
+schedule gets the latest one it can make), and once the swing's time is up the schedule is told
+(a contact then ends the step at once). The support region
 (the stance CoP box, or the hull of both in double support) follows the latched soles.
 """
 
@@ -15,6 +17,7 @@ import numpy as np
 
 from firmware_py.lip.reference import PhaseKind
 from firmware_py.lip.regions import ConvexPolygon, box_polygon, hull_of_boxes
+from firmware_py.lipsim.controller import StepPlan
 from firmware_py.walking.config import SwingConfig
 from firmware_py.walking.schedule import GaitSchedule
 from firmware_py.walking.swing import SwingTrajectory
@@ -36,6 +39,7 @@ class FeetTargets:
         self.support_region: ConvexPolygon = box_polygon(((-1.0, 1.0), (-1.0, 1.0)))
         self._swing_step = -1
         self._swing_version = -1
+        self.swing_limited = 0  # re-timings the swing could not follow
 
     def latch(self, soles_m: np.ndarray, sides: tuple[int, ...]) -> None:
         """The soles of ``sides`` stand where ``soles_m`` (2 x 3) says."""
@@ -69,10 +73,16 @@ class FeetTargets:
             self._swing_step, self._swing_version = phase.step, schedule.plan_version
             self.swing_side = side
         elif self._swing_version != schedule.plan_version:
-            self.swing.retime(now_s, touchdown)
+            planned = self.swing.retime(now_s, touchdown)
+            if planned < touchdown - 1e-9:
+                # Later than the swing can still be: plan the latest touchdown it can do.
+                plan = schedule.step_plan
+                schedule.set_step_plan(StepPlan(planned, plan.dcm_target_in_world,
+                                                "swing-limited"))
+                self.swing_limited += 1
             self._swing_version = schedule.plan_version
         self.swing_phase = self.swing.evaluate(now_s, self.target_m[side],
                                                self.swing_velocity_m_s,
                                                self.swing_acceleration_m_s2)
-        schedule.swing_complete = self.swing_phase >= 1.0
+        schedule.swing_complete = now_s >= self.swing.end_time_s
         return self.target_m

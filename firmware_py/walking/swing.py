@@ -11,13 +11,19 @@ acceleration at ``junction_fraction`` of the remaining time. Built from the curr
 ``(s, s_dot, s_ddot)`` with ``s = 1, s_dot = 0`` at touchdown, the two pieces have eight
 coefficients for eight conditions, so when the planner moves the touchdown (inside the allowed
 window) the law is regenerated from the foot's current state with no jump in position,
-velocity or acceleration. From rest it starts with zero acceleration too.
+velocity or acceleration. From rest it starts with zero acceleration too. A much later
+touchdown can make that law overshoot (the foot would pass its brick and come back): the
+junction is then moved (:data:`JUNCTION_FALLBACKS`) to the first that gives a monotone law, and
+if none does the touchdown is brought forward to the latest one that has a monotone law (what
+the swing can still do; :meth:`SwingTrajectory.retime` returns it for the plan).
 
 After the planned touchdown, while the contact is not yet confirmed, the target keeps sinking
 below the landing point at ``press_speed_m_s``, down to ``press_m``.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 from scipy.interpolate import CubicSpline
@@ -35,6 +41,9 @@ VIA_HEIGHT = (0.0, 0.3827, 0.7071, 0.9239, 1.0, 0.9239, 0.7071, 0.3827, 0.0)
 smoothstep progress the toe is above 0.9 of the apex when it passes over the landing brick's
 rear edge (a third of a 0.30 m stride) and the sole is above the brick tops all along."""
 SEGMENTS = len(VIA_PROGRESS) - 1
+JUNCTION_FALLBACKS = (0.2, 0.35, 0.5, 0.65, 0.8)
+RETIME_BISECTIONS = 16
+"""Junctions tried, after the configured one, when a re-timed law would not be monotone."""
 
 
 def two_piece_cubic(
@@ -65,6 +74,25 @@ def two_piece_cubic(
     v1 = q + 3.0 * c3 * h1 * h1
     acc1 = r + 6.0 * c3 * h1
     return h1, h2, (s0, v0, 0.5 * a0, c3), (s1, v1, 0.5 * acc1, d3)
+
+
+def law_overshoot(h1: float, h2: float, piece1: tuple[float, ...],
+                  piece2: tuple[float, ...]) -> float:
+    """How far a two-piece law goes backwards or past ``s = 1`` [-] (0 for a monotone law).
+
+    Each piece's velocity is a quadratic: its extremes are at the ends and at the vertex.
+    """
+    worst = 0.0
+    for c, h in ((piece1, h1), (piece2, h2)):
+        times = [0.0, h]
+        if c[3] != 0.0:
+            vertex = -c[2] / (3.0 * c[3])
+            if 0.0 < vertex < h:
+                times.append(vertex)
+        for t in times:
+            s, velocity, _ = _cubic(c, t)
+            worst = max(worst, -velocity * h, s - 1.0)
+    return worst
 
 
 def _cubic(c: tuple[float, ...], t: float) -> tuple[float, float, float]:
@@ -108,20 +136,43 @@ class SwingTrajectory:
         self.start_time_s = start_time_s
         self._law(start_time_s, end_time_s, 0.0, 0.0, 0.0)
 
-    def retime(self, now_s: float, end_time_s: float) -> None:
-        """Move the touchdown to ``end_time_s`` [s], continuing from the current state."""
+    def retime(self, now_s: float, end_time_s: float) -> float:
+        """Move the touchdown to ``end_time_s`` [s], continuing from the current state; returns
+        the touchdown actually planned.
+
+        A much later touchdown than the foot's current speed allows would need a law that
+        passes the brick and comes back; then the touchdown is brought forward to the latest
+        one with a monotone law (bisection), and the caller should plan with that.
+        """
         if abs(end_time_s - self.end_time_s) < 1e-9 or now_s >= self.end_time_s:
-            return
+            return self.end_time_s
         s, v, a = self.phase(now_s)
         if s >= 1.0 or end_time_s <= now_s:
-            return
-        self._law(now_s, end_time_s, s, v, a)
+            return self.end_time_s
+        if not self._law(now_s, end_time_s, s, v, a):
+            low, high = now_s, end_time_s
+            for _ in range(RETIME_BISECTIONS):
+                middle = 0.5 * (low + high)
+                low, high = (middle, high) if self._law(now_s, middle, s, v, a) else (low, middle)
+            self._law(now_s, low, s, v, a)
+        return self.end_time_s
 
-    def _law(self, now_s: float, end_time_s: float, s: float, v: float, a: float) -> None:
+    def _law(self, now_s: float, end_time_s: float, s: float, v: float, a: float) -> bool:
+        """The law to ``end_time_s``, the junction moved if needed; True if monotone."""
         self._t0 = now_s
         self.end_time_s = end_time_s
-        self._h1, self._h2, self._piece1, self._piece2 = two_piece_cubic(
-            s, v, a, end_time_s - now_s, self.config.junction_fraction)
+        duration = end_time_s - now_s
+        best, best_overshoot = None, math.inf
+        for fraction in (self.config.junction_fraction, *JUNCTION_FALLBACKS):
+            law = two_piece_cubic(s, v, a, duration, fraction)
+            overshoot = law_overshoot(*law)
+            if overshoot < best_overshoot:
+                best, best_overshoot = law, overshoot
+            if overshoot <= 1e-9:
+                break
+        assert best is not None
+        self._h1, self._h2, self._piece1, self._piece2 = best
+        return best_overshoot <= 1e-9
 
     def phase(self, time_s: float) -> tuple[float, float, float]:
         """``(s, s_dot, s_ddot)`` of the time law at ``time_s`` [-, 1/s, 1/s^2]."""

@@ -83,7 +83,7 @@ def test_retiming_keeps_position_velocity_and_acceleration_continuous(new_end_s:
     now = 0.27
     before = sample(swing, np.array([now]))
     law_before = swing.phase(now)
-    swing.retime(now, new_end_s)
+    planned = swing.retime(now, new_end_s)
     after = sample(swing, np.array([now]))
     law_after = swing.phase(now)
     assert law_after == pytest.approx(law_before, abs=1e-9)
@@ -94,9 +94,24 @@ def test_retiming_keeps_position_velocity_and_acceleration_continuous(new_end_s:
     wide = sample(swing, np.array([now - 1e-4, now + 1e-4]))[2]
     narrow = sample(swing, np.array([now - 1e-7, now + 1e-7]))[2]
     assert np.max(np.abs(narrow[1] - narrow[0])) < 0.01 * np.max(np.abs(wide[1] - wide[0])) + 1e-9
-    p, v, _ = sample(swing, np.array([new_end_s]))
+    assert planned == swing.end_time_s <= new_end_s
+    p, v, _ = sample(swing, np.array([planned]))
     assert np.allclose(p[0], END, atol=1e-9) and np.allclose(v[0], 0.0, atol=1e-9)
-    assert swing.end_time_s == new_end_s
+    # The law is monotone: the foot never passes its brick to come back.
+    progress = [swing.phase(float(t))[0] for t in np.linspace(now, planned, 400)]
+    assert np.all(np.diff(progress) >= -1e-12) and max(progress) <= 1.0 + 1e-12
+
+
+def test_a_touchdown_later_than_the_moving_foot_allows_is_brought_forward() -> None:
+    swing = SwingTrajectory(SwingConfig())
+    swing.start(0.0, 0.6, START, END)
+    _, v, _ = swing.phase(0.35)
+    assert v > 2.0  # mid-swing, moving fast
+    planned = swing.retime(0.35, 0.95)
+    assert 0.6 < planned < 0.95  # later than before, but not as late as asked
+    # Asking for a touchdown it can make is granted exactly.
+    swing.start(0.0, 0.6, START, END)
+    assert swing.retime(0.2, 0.75) == 0.75
 
 
 def test_retiming_after_the_end_or_to_the_same_time_changes_nothing() -> None:
