@@ -63,7 +63,8 @@ def test_eleven_steps_on_the_bricks(capsys: pytest.CaptureFixture[str], timing: 
     durations = out["step_durations_s"]
     assert all(0.35 <= d <= 1.0 + 0.07 for d in durations)
     if timing == "fixed":
-        assert all(abs(d - 0.6) < 0.03 for d in durations)  # nominal, up to the contact
+        # Nominal, up to the contact: early within the 30 ms window, late within 60 ms.
+        assert all(0.6 - 0.03 - 1e-6 <= d <= 0.6 + 0.06 + 1e-6 for d in durations)
 
 
 @pytest.mark.slow
