@@ -183,15 +183,21 @@ class Device:
     # --- time ---------------------------------------------------------------------------
     def advance(self, dt_s: float) -> None:
         """Run the motor (and its own joint) for ``dt_s`` [s] in whole control steps."""
-        if dt_s == self._one_step_s and not self._pending_ns:
-            steps = 1  # the lockstep case: one control step per call
+        motor = self.motor
+        if dt_s == self._one_step_s and not self._pending_ns:  # one step (the lockstep case)
+            thermal = motor.thermal
+            if dt_s == thermal.held_dt_s and motor.version == self.memory.version:
+                motor.joint.apply_torque(motor.held_torque)  # MotorModel.step's held step
+                thermal.held_steps += 1
+                return
+            steps = 1
         else:
             last_s, last_ns = self._advance_ns
             if dt_s != last_s:
                 last_ns = round(dt_s * 1e9)
                 self._advance_ns = (dt_s, last_ns)
             steps, self._pending_ns = divmod(self._pending_ns + last_ns, self._step_ns)
-        dt, motor = self._step_s, self.motor
+        dt = self._step_s
         for _ in range(steps):
             detected = motor.step(dt)
             if detected and detected & ~self.memory.data[self._at[0]]:

@@ -89,16 +89,19 @@ class MotorModel:
         ]
         self._bounds = tuple(v for pack, at, low, high in self._present_base for v in (low, high))
         self._block = self._present_block(model)
+        self._normals = np.zeros(2)
         homing = model.item("homing_offset")
         self._homing = (homing.struct.unpack_from, homing.address)
         self._torque_per_a = self.kt * config.gear_efficiency
         self._loader = self._loaders()
         self.current_a = 0.0
         self.thermal = Thermal(config)
-        self._held_torque = 0.0  # the joint torque of held steps (see step)
+        #: The joint torque a held step applies again (see step).
+        self.held_torque = 0.0
         self.turn_offset_ticks = 0
         self.reset_loops()
-        self._version = -1
+        #: The memory version the parameters in use were read at.
+        self.version = -1
 
     # --- electrical and thermal state (sim_bus.dxl.thermal) -----------------------------
     @property
@@ -189,7 +192,7 @@ class MotorModel:
         """Item ``name`` was just stored (raw ``value``, if given), the memory version moving
         on from ``before``: if the parameters were up to date, re-read only those that depend
         on it."""
-        if self._version != before:
+        if self.version != before:
             return  # already behind: everything is re-read at the next use
         load = self._loader.get(name)
         if load is not None:
@@ -198,7 +201,7 @@ class MotorModel:
                 self._set_goal_current(value)  # what _load_current reads back
             else:
                 load()
-        self._version = self.mem.version
+        self.version = self.mem.version
 
     def _load_mode(self) -> None:
         get = self.mem.get
@@ -272,12 +275,12 @@ class MotorModel:
         :mod:`sim_bus.dxl.thermal`) only applies the same joint torque again and is counted.
         """
         thermal = self.thermal
-        if self._version != self.mem.version:
+        if self.version != self.mem.version:
             thermal.release()
             self._load()
-            self._version = self.mem.version
+            self.version = self.mem.version
         elif dt_s == thermal.held_dt_s:
-            self.joint.apply_torque(self._held_torque)
+            self.joint.apply_torque(self.held_torque)
             thermal.held_steps += 1
             return 0
         elif thermal.held_dt_s:
@@ -301,7 +304,7 @@ class MotorModel:
         errors = thermal.step(current, dt_s, self.temp_limit, self.volt_range)
         held = self.torque_on and self.mode in (0, 16) and not self.owns_joint
         if held and thermal.hold(current, dt_s, self.temp_limit):
-            self._held_torque = torque
+            self.held_torque = torque
         return errors
 
     def _position_loop(self, dt_s: float) -> float:
@@ -341,17 +344,21 @@ class MotorModel:
 
     def refresh(self) -> None:
         """Write the present registers into the table (before a read)."""
-        if self._version != self.mem.version:
+        if self.version != self.mem.version:
             self.thermal.release()
             self._load()
-            self._version = self.mem.version
+            self.version = self.mem.version
         thermal = self.thermal
         thermal.settle()
         cfg, rng, joint = self.config, self.rng, self.joint
         velocity = round(joint.velocity() / self.v_scale)
         moving = abs(velocity) > self.moving_threshold or self.profiling
-        noise_a = cfg.current_noise_a * rng.standard_normal() if cfg.current_noise_a else 0.0
-        noise_v = cfg.voltage_noise_v * rng.standard_normal() if cfg.voltage_noise_v else 0.0
+        if cfg.current_noise_a and cfg.voltage_noise_v:  # both draws in one call, same order
+            normal_a, normal_v = rng.standard_normal(out=self._normals).tolist()
+            noise_a, noise_v = cfg.current_noise_a * normal_a, cfg.voltage_noise_v * normal_v
+        else:
+            noise_a = cfg.current_noise_a * rng.standard_normal() if cfg.current_noise_a else 0.0
+            noise_v = cfg.voltage_noise_v * rng.standard_normal() if cfg.voltage_noise_v else 0.0
         data = self.mem.data
         homing_unpack, homing_at = self._homing
         position = round(joint.position() / self.tick_rad)

@@ -54,6 +54,11 @@ class PlantJoint:
         self.index = index
         self.name = arrays.names[index]
 
+    @property
+    def arrays(self) -> JointArrays:
+        """The plant's joint arrays this joint is entry ``index`` of."""
+        return self._arrays
+
     def apply_torque(self, torque_nm: float) -> None:
         """Set the output-side motor torque [N m] held until the next call."""
         self._arrays.torque_command_nm[self.index] = torque_nm

@@ -22,6 +22,7 @@ from __future__ import annotations
 from protocol import tables
 from sim_bus.joint import Joint
 from sim_bus.plant import Plant
+from sim_bus.plant.joints import PlantJoint
 
 Vector = tuple[float, ...]
 
@@ -48,22 +49,34 @@ class MotorJoint:
         self.zero_offset_rad = zero_offset_ticks * self.tick_rad
         self.quantize = quantize
         self.torque_nm = 0.0
+        # A plant joint is read and commanded through its arrays directly (the motors' hot
+        # path); the same entries PlantJoint's methods read and write.
+        self._plant = isinstance(joint, PlantJoint)
+        if isinstance(joint, PlantJoint):
+            arrays, self._index = joint.arrays, joint.index
+            self._commands = arrays.torque_command_nm
+            self._positions, self._velocities = arrays.position_rad, arrays.velocity_rad_s
 
     def apply_torque(self, torque_nm: float) -> None:
         """Motor output torque [N m]; the joint gets ``direction * torque_nm``."""
         self.torque_nm = torque_nm
-        self.joint.apply_torque(self.direction * torque_nm)
+        if self._plant:
+            self._commands[self._index] = self.direction * torque_nm
+        else:
+            self.joint.apply_torque(self.direction * torque_nm)
 
     def position(self) -> float:
         """Motor output angle [rad], encoder-quantised if configured."""
-        angle = self.direction * self.joint.position() + self.zero_offset_rad
+        q = self._positions.item(self._index) if self._plant else self.joint.position()
+        angle = self.direction * q + self.zero_offset_rad
         if self.quantize:
             return round(angle / self.tick_rad) * self.tick_rad
         return angle
 
     def velocity(self) -> float:
         """Motor output angular velocity [rad/s]."""
-        return self.direction * self.joint.velocity()
+        w = self._velocities.item(self._index) if self._plant else self.joint.velocity()
+        return self.direction * w
 
     def joint_angle_rad(self, ticks: int) -> float:
         """The joint angle a bus master computes from Present Position ``ticks`` [rad]."""

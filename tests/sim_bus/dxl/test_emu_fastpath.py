@@ -157,7 +157,7 @@ def test_parameters_reloaded_after_a_write_equal_a_full_reload(model: str) -> No
             device.write(device.model.item("torque_enable").address, bytes([rng.randint(0, 1)]))
         device.write(item.address, item.encode(rng.randint(item.min, item.max)))
         device.advance(0.001)  # parameters in use now
-        assert motor._version == device.memory.version
+        assert motor.version == device.memory.version
         seen = {name: getattr(motor, name) for name in PARAMETERS}
         motor._load()
         assert {name: getattr(motor, name) for name in PARAMETERS} == seen, item.name
