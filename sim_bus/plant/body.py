@@ -13,6 +13,11 @@ PyBullet conventions handled here, once:
   the joint speed cap (100 rad/s by default) is raised to 1000 rad/s so it never acts.
 - ``URDF_USE_INERTIA_FROM_FILE``: without it PyBullet recomputes inertia from the collision
   shapes.
+- Self-collision is off (no ``URDF_USE_SELF_COLLISION``): PyBullet still puts every pair of
+  robot links whose boxes overlap into the broadphase pair cache and rejects it only in the
+  narrowphase. The robot's links get a collision group of their own that their mask leaves
+  out (:data:`ROBOT_COLLISION_GROUP`), so those pairs are never made: the same contacts, the
+  same trajectory, a few per cent less work per step.
 
 Reflected rotor inertia: PyBullet has no armature parameter, so N^2 J_rotor of each motor
 is added to the driven (child) link's principal moment about the joint axis with
@@ -47,6 +52,9 @@ from sim_bus.plant.frames import (
 )
 
 BASE = -1
+#: The robot links' broadphase collision group (a bit no other body uses); their mask is every
+#: group but this one.
+ROBOT_COLLISION_GROUP = 1 << 5
 Vector = tuple[float, ...]
 
 
@@ -96,6 +104,9 @@ class RobotBody:
             forces=[0.0] * len(self.link_indices),
         )
         for index in [BASE, *self.link_indices]:
+            client.setCollisionFilterGroupMask(
+                body, index, ROBOT_COLLISION_GROUP, ~ROBOT_COLLISION_GROUP
+            )
             client.changeDynamics(
                 body,
                 index,

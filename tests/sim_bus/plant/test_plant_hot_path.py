@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from sim_bus.errors import SimBusError
-from sim_bus.plant import Plant
+from sim_bus.plant import Plant, brick_terrain, paper_footholds
+from sim_bus.plant.body import BASE
 from sim_bus.plant.frames import rotation_from_quaternion
 from sim_bus.plant.sensing import foot_on_leg_wrench
 
@@ -78,3 +79,30 @@ def test_ft_wrench_floats_equal_the_array_computation() -> None:
 def test_ft_wrench_of_an_unknown_foot_names_the_feet() -> None:
     with Plant() as plant, pytest.raises(SimBusError, match=r"middle.*left"):
         plant.ft_wrench("middle")
+
+
+def test_robot_collision_group_changes_no_contact() -> None:
+    """Robot-link pairs are kept out of the broadphase: the same trajectory as without."""
+
+    def trajectory(keep_filter: bool) -> bytes:
+        with Plant(terrain=brick_terrain(paper_footholds())) as plant:
+            body = plant.body
+            if not keep_filter:  # PyBullet's default: every group, every mask
+                for index in [BASE, *body.link_indices]:
+                    plant.client.setCollisionFilterGroupMask(body.body_id, index, 1, -1)
+            rng = np.random.default_rng(5)
+            positions = np.array(plant.description.standing_positions())
+            positions += rng.normal(0.0, 0.3, len(positions))
+            tilted = np.array([0.1, 0.2, 0.0, 1.0]) / np.linalg.norm([0.1, 0.2, 0.0, 1.0])
+            velocities = rng.normal(0.0, 2.0, len(positions))
+            plant.set_configuration(np.array([0.3, 0.0, 1.0]), tilted, positions, velocities)
+            out = []
+            for step in range(800):  # tumbling onto the bricks, legs and arms flailing
+                if step % 50 == 0:
+                    plant.joint_arrays.torque_command_nm[:] = rng.normal(0.0, 20.0, len(positions))
+                plant.step()
+                out.append(plant.joint_arrays.position_rad.tobytes())
+            assert plant.contacts()
+            return b"".join(out)
+
+    assert trajectory(True) == trajectory(False)
