@@ -41,8 +41,12 @@ class JointLoopConfig:
 
     Attributes:
         gains: one entry per motor model in the robot.
-        current_limit_scale: fraction of the default Torque Limit register the goal current
-            may reach [-].
+        current_limit_scale: multiple of the default Torque Limit register (the continuous
+            current) the goal current may reach [-]. 2 by default: in single support the
+            stance hip roll (an H54-100, 25.3 N m continuous) must hold about 31-33 N m (the
+            upper body and the swing leg beside the hip), so at 1 it saturates and the pelvis
+            sags; a brushless servo takes about twice its continuous current for seconds
+            (ASSUMED: ROBOTIS gives no peak current for the H54-100).
     """
 
     gains: tuple[JointGains, ...] = (
@@ -95,8 +99,11 @@ class TouchdownConfig:
             once (an early touchdown) [s].
         confirm_timeout_s: how long after the planned touchdown the step waits for contact
             before switching anyway [s].
-        min_swing_time_s: the fastest full swing the leg can make; the solver's lower bound on
-            the remaining time is floored at this times the swing path still to go [s].
+        min_swing_time_s: the fastest full swing the whole-body control carries off; the
+            solver's lower bound on the remaining time is floored at this times the fraction
+            of the swing still to go [s]. Faster swings of the 0.30 m stride (T_min is 0.35 s)
+            make the swing leg's reaction push the CoP off the foot (in this plant, where the
+            rotor inertia is lumped into the links); 0.55 s keeps pushed steps recoverable.
     """
 
     contact_force_n: float = 60.0
@@ -119,8 +126,6 @@ class ComConfig:
         anchor_velocity_time_s: the same for the CoM velocity [s].
         cop_correction_limit_m: the most the feed-forward's CoP is pulled back into the
             support per axis and cycle, through the CoM acceleration [m].
-        pelvis_iterations: CoM-to-pelvis fixed-point iterations per cycle (each one a model
-            CoM evaluation) [-].
     """
 
     cop_gain: float = 5.0
@@ -128,7 +133,6 @@ class ComConfig:
     anchor_time_s: float = 0.1
     anchor_velocity_time_s: float = 0.1
     cop_correction_limit_m: float = 0.05
-    pelvis_iterations: int = 1
 
 
 @dataclass(frozen=True, slots=True)
@@ -166,9 +170,9 @@ class WalkingConfig:
         ds_horizon_s: the double-support DCM feedback aims this far past the end of the double
             support [s] (:mod:`~firmware_py.walking.tracking`; ``T_ss`` is the LIP walker's).
         settle_s: double-support settle at rest before the walk starts [s].
-        joint_acceleration_limit_rad_s2: clip of those accelerations [rad/s^2].
         acceleration_filter_s: time constant of the low-pass on the reference joint
             accelerations (differences of the IK references) fed to the inverse dynamics [s].
+        joint_acceleration_limit_rad_s2: clip of those accelerations [rad/s^2].
         swing, touchdown, com, ankle, joints: the parts.
     """
 
