@@ -6,7 +6,7 @@ import can
 import pytest
 from can.interfaces.virtual import VirtualBus
 
-from sim_bus.sensors import new_virtual_channel
+from sim_bus.sensors import new_virtual_channel, sending
 from sim_bus.sensors.sending import sender_for
 
 FIELDS = ("timestamp", "arbitration_id", "is_extended_id", "is_remote_frame", "is_error_frame")
@@ -17,7 +17,10 @@ MESSAGES = [
     can.Message(timestamp=2.0, arbitration_id=0x1ABCDE, data=b"\x01\x02\x03", channel="x"),
     can.Message(timestamp=3.0, arbitration_id=0x7FF, is_remote_frame=True, dlc=4),
     can.Message(timestamp=4.0, is_fd=True, bitrate_switch=True, data=bytes(range(12))),
+    can.Message(timestamp=5.0, is_error_frame=True, error_state_indicator=True, data=b"\x07"),
 ]
+MESSAGES[0].dlc = None  # type: ignore[assignment]  # the copy computes it from the data
+MESSAGES[2].data = bytearray(b"\x01")  # a remote frame's copy carries no data
 
 
 def deliveries(channel: str, use_sender: bool, *, echo: bool) -> list[list[tuple[object, ...]]]:
@@ -81,3 +84,12 @@ def test_a_closed_bus_refuses_to_send() -> None:
     bus.shutdown()
     with pytest.raises(can.CanOperationError):
         send(MESSAGES[0])
+
+
+def test_copies_through_message_init_when_the_slots_differ(
+    monkeypatch: pytest.MonkeyPatch,
+) -> None:
+    channel = new_virtual_channel("test-sending")
+    expected = deliveries(channel, False, echo=True)
+    monkeypatch.setattr(sending, "_BY_SLOTS", False)
+    assert deliveries(channel, True, echo=True) == expected
