@@ -50,6 +50,8 @@ class SimWalkConfig:
         sim: the simulated robot (terrain is always the walk's bricks).
         brick_height_m: height of the bricks [m].
         telemetry: capture every telemetry record (for the MCAP file and the plots).
+        stop_after_s: if set, the operator stops the run this long after the runtime's
+            start [s], wherever the walk is (benchmarks).
     """
 
     walking: WalkingConfig = field(default_factory=WalkingConfig)
@@ -67,6 +69,7 @@ class SimWalkConfig:
     )
     brick_height_m: float = BRICK_HEIGHT_M
     telemetry: bool = True
+    stop_after_s: float | None = None
 
     @property
     def timing(self) -> Timing:

@@ -27,6 +27,7 @@ Time: the runtime's clock is sim time since its loop started (cycle k wakes at (
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 
 import numpy as np
 
@@ -35,7 +36,7 @@ from firmware_py.lipsim.config import Push
 from protocol.telemetry.codes import RuntimeState, SafetyEvent
 from sim_bus.robot import RobotSim
 from tools.sim_walk.config import SimWalkConfig
-from tools.sim_walk.referee import Referee
+from tools.sim_walk.referee import STOP_AFTER, Referee
 from tools.sim_walk.stages import WalkingStageFactory, WalkingStages
 from tools.sim_walk.wire import MeteredTransport
 
@@ -66,6 +67,9 @@ class WalkGlue:
         self.referee: Referee | None = None
         self._onsets: list[float | None] = [None] * len(config.pushes)
         self._single_seen = 0
+        #: Called with the glue and the index of every cycle about to run (a benchmark's
+        #: sampling).
+        self.on_cycle: Callable[[WalkGlue, int], None] | None = None
 
     def attach(self, app: Application) -> None:
         self.app = app
@@ -110,6 +114,8 @@ class WalkGlue:
         self.cycles += 1
         self.drain()
         self._act()
+        if self.on_cycle is not None:
+            self.on_cycle(self, k)
 
     def _act(self) -> None:
         app = self.app
@@ -131,6 +137,11 @@ class WalkGlue:
             self._begin_walk(now_s)
         if self.walk_start_s is not None:
             self._during_walk(now_s)
+        stop = self.config.stop_after_s
+        if stop is not None and now_s >= stop and self.stop_requested_s is None:
+            safety.request_stop()
+            self.stop_requested_s = now_s
+            self.stop_reason = STOP_AFTER
 
     def _begin_walk(self, now_s: float) -> None:
         app = self.app

@@ -37,6 +37,8 @@ RMS_COP_DEFINITION = (
 )
 
 REST = "rest"
+#: The glue's stop reason when ``SimWalkConfig.stop_after_s`` ended the run (not a fall).
+STOP_AFTER = "stop_after_s"
 
 
 class Referee:

@@ -16,7 +16,7 @@ import numpy as np
 
 from firmware_py.app import RunSummary
 from tools.sim_walk.config import SimWalkConfig
-from tools.sim_walk.referee import REST, RMS_COP_DEFINITION
+from tools.sim_walk.referee import REST, RMS_COP_DEFINITION, STOP_AFTER
 
 if TYPE_CHECKING:
     from tools.sim_walk.glue import WalkGlue
@@ -148,7 +148,7 @@ def make_result(config: SimWalkConfig, glue: WalkGlue, summary: RunSummary,
     wire = glue.wire_s[:n].max(axis=1) if n > 0 else np.zeros(1)
     fell = referee is not None and bool(referee.fall_reason)
     fault = "" if glue.stop_reason else summary.fault
-    if not fell and glue.walk_start_s is not None and glue.stop_reason != REST:
+    if not fell and glue.walk_start_s is not None and glue.stop_reason not in (REST, STOP_AFTER):
         fell = True  # the runtime stopped the walk by itself (e.g. its tilt FALL)
     steps = len(schedule.touchdown_times_s)
     sim_time = glue.cycles * 0.005

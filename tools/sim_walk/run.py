@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from firmware_py.app import AppConfig, Application, RunConfig, RunSummary, SimBackend
@@ -87,8 +88,9 @@ def app_config(config: SimWalkConfig, description: RobotDescription) -> AppConfi
                      telemetry=TelemetryConfig(enabled=False, ring_slots=64))
 
 
-def run_sim_walk(config: SimWalkConfig) -> WalkRun:
-    """Walk once (see the module docstring)."""
+def run_sim_walk(config: SimWalkConfig,
+                 on_cycle: Callable[[WalkGlue, int], None] | None = None) -> WalkRun:
+    """Walk once (see the module docstring); ``on_cycle(glue, k)`` before every cycle ``k``."""
     wall_start = time.perf_counter()
     terrain = walk_terrain(config)
     sim = RobotSim(terrain=terrain, config=config.sim, seed=config.seed)
@@ -99,6 +101,7 @@ def run_sim_walk(config: SimWalkConfig) -> WalkRun:
         factory = WalkingStageFactory(config.walking, terrain.start_support_height_m, max_cycles)
         meters = [MeteredTransport(sim.transports[name]) for name in sim.description.chains]
         glue = WalkGlue(config, sim, factory, meters, max_cycles)
+        glue.on_cycle = on_cycle
         backend = SimBackend(meters, f"virtual:{sim.can_channel}", glue.advance)
         app = Application(runtime, backend, description=sim.description, stages=factory)
         glue.attach(app)
