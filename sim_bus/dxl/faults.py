@@ -125,6 +125,11 @@ class FaultInjector:
         else:
             self._rules.pop(dxl_id, None)
 
+    @property
+    def idle(self) -> bool:
+        """True while no motor has a rule: every :meth:`decide` is ``NO_FAULT`` (no draw)."""
+        return not self._rules
+
     def rules(self, dxl_id: int) -> tuple[FaultRule, ...]:
         """The live rules of ``dxl_id``."""
         return tuple(self._rules.get(dxl_id, ()))

@@ -301,9 +301,9 @@ class MotorModel:
         self.joint.apply_torque(torque)
         if self.owns_joint:
             self.joint.step(dt_s)  # type: ignore[attr-defined]
-        errors = thermal.step(current, dt_s, self.temp_limit, self.volt_range)
-        held = self.torque_on and self.mode in (0, 16) and not self.owns_joint
-        if held and thermal.hold(current, dt_s, self.temp_limit):
+        constant = self.torque_on and self.mode in (0, 16) and not self.owns_joint
+        errors = thermal.step(current, dt_s, self.temp_limit, self.volt_range, constant)
+        if thermal.held_dt_s:
             self.held_torque = torque
         return errors
 
@@ -349,7 +349,8 @@ class MotorModel:
             self._load()
             self.version = self.mem.version
         thermal = self.thermal
-        thermal.settle()
+        if thermal.held_steps:
+            thermal.settle()
         cfg, rng, joint = self.config, self.rng, self.joint
         velocity = round(joint.velocity() / self.v_scale)
         moving = abs(velocity) > self.moving_threshold or self.profiling

@@ -44,10 +44,10 @@ def group_write(chain: Chain, items: list[tuple[int, int, bytes]]) -> None:
 def sync_write(chain: Chain, address: int, items: tuple[tuple[int, bytes], ...]) -> None:
     """A Sync Write's ``(id, data)`` items at ``address``: :func:`group_write`."""
     listening = chain._hearing()
-    decide = chain.decide
+    decide, idle = chain.decide, chain.faults.idle  # idle: every decision is NO_FAULT
     for dxl_id, data in items:
         for device in listening.get(dxl_id, ()):
-            if not decide(device).absent:
+            if idle or not decide(device).absent:
                 device.write(address, data)
 
 
@@ -55,13 +55,14 @@ def sync_read(chain: Chain, wire: WireClock, command: SyncRead) -> None:
     """A (not fast) Sync Read: :func:`group_read` of its IDs, a motor without fault rules
     answering through :meth:`Device.read_reply` (the same reply, without the intermediates)."""
     listening = chain._hearing()
-    decide, address, length = chain.decide, command.address, command.length
+    address, length = command.address, command.length
+    idle = chain.faults.idle  # then every decision is NO_FAULT
     for dxl_id in command.ids:
         devices = listening.get(dxl_id)
         if not devices:
             return  # nobody answers: the rest of the chain waits for ever
         device = devices[0]
-        decision = decide(device)
+        decision = NO_FAULT if idle else chain.decide(device)
         if decision is NO_FAULT:
             reply = device.read_reply(address, length, dxl_id)
             if reply is None:

@@ -57,9 +57,15 @@ class Thermal:
         self._time_s = value
 
     def step(
-        self, current_a: float, dt_s: float, temp_limit: float, volt_range: tuple[float, float]
+        self,
+        current_a: float,
+        dt_s: float,
+        temp_limit: float,
+        volt_range: tuple[float, float],
+        hold: bool = False,
     ) -> int:
-        """One step at ``current_a``; the errors detected (also in ``detected_errors``)."""
+        """One step at ``current_a``; the errors detected (also in ``detected_errors``).
+        With ``hold`` (the current stays constant), :meth:`hold` follows."""
         if self.held_steps:
             self.settle()
         cfg = self.config
@@ -72,18 +78,24 @@ class Thermal:
             errors |= BIT_INPUT_VOLTAGE
         self.detected_errors = errors
         self._time_s += dt_s
+        if hold and not errors:
+            self._hold(current_a, steady, dt_s, temp_limit)
         return errors
 
     def hold(self, current_a: float, dt_s: float, temp_limit: float) -> bool:
         """After a :meth:`step` at ``current_a``: whether the next steps at the same current
         may be counted (see the module docstring); if so, counting starts."""
+        if self.detected_errors:
+            return False
         cfg = self.config
-        if self.detected_errors or not 0.0 < dt_s / cfg.thermal_time_constant_s <= 0.5:
-            return False
         steady = cfg.ambient_temperature_c + cfg.heating_c_per_a2 * current_a**2
-        if self._temperature_c > temp_limit or steady > temp_limit:
-            return False
         self.settle()
+        return self._hold(current_a, steady, dt_s, temp_limit)
+
+    def _hold(self, current_a: float, steady: float, dt_s: float, temp_limit: float) -> bool:
+        rate = dt_s / self.config.thermal_time_constant_s
+        if not 0.0 < rate <= 0.5 or self._temperature_c > temp_limit or steady > temp_limit:
+            return False
         self.held_dt_s, self._held_current_a = dt_s, current_a
         return True
 
