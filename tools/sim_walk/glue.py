@@ -74,8 +74,6 @@ class WalkGlue:
     def attach(self, app: Application) -> None:
         self.app = app
         self._buffer = bytearray(app.schema.record_size)
-        for meter in self.meters:
-            meter.take()  # start-up's exchanges are not a cycle's
 
     @property
     def stages(self) -> WalkingStages:
@@ -103,7 +101,8 @@ class WalkGlue:
             if k > 0:
                 self.runtime_ns[k - 1] = start - self._after_advance_ns
             for c, meter in enumerate(self.meters):
-                self.wire_s[k, c] = meter.take()
+                taken = meter.take()  # before cycle 0: the start-up's exchanges, not a cycle's
+                self.wire_s[k, c] = taken if k > 0 else 0.0
         self.sim.advance(dt_ns)
         self._after_advance_ns = time.perf_counter_ns()
         if k < len(self.sim_ns):
