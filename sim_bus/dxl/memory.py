@@ -89,33 +89,64 @@ def initial_image(model: Model, firmware: int) -> bytearray:
     return image
 
 
+class _Layout:
+    """What every memory of one model shares (facts of its table), computed once."""
+
+    def __init__(self, model: Model) -> None:
+        size = model.table.size
+        self.defined = bytes(0 if model.table.item_at(a) is None else 1 for a in range(size))
+        data_items = [it for it in model.table if it.name.startswith("indirect_data_")]
+        addr_items = [it for it in model.table if it.name.startswith("indirect_address_")]
+        self.ind_start = min((it.address for it in data_items), default=0)
+        self.ind_end = self.ind_start + len(data_items)
+        self.ind_addr_start = min((it.address for it in addr_items), default=0)
+        self.codec = {
+            it.name: (it.struct.unpack_from, it.struct.pack_into, it.address) for it in model.table
+        }
+        self.slots = {
+            it.address: Slot(it, self.codec)
+            for it in model.table
+            if not self.ind_start <= it.address < self.ind_end
+        }
+        self.images: dict[int, bytes] = {}  # factory image by firmware byte
+
+    def image(self, model: Model, firmware: int) -> bytes:
+        image = self.images.get(firmware)
+        if image is None:
+            image = self.images[firmware] = bytes(initial_image(model, firmware))
+        return image
+
+
+_LAYOUTS: dict[int, tuple[Model, _Layout]] = {}
+
+
+def _layout_of(model: Model) -> _Layout:
+    known = _LAYOUTS.get(id(model))
+    if known is None or known[0] is not model:
+        known = _LAYOUTS[id(model)] = (model, _Layout(model))
+    return known[1]
+
+
 class ControlMemory:
     """Table bytes plus the checks a real motor applies (see the module docstring)."""
 
     def __init__(self, model: Model, *, firmware: int, undefined_read: UndefinedRead) -> None:
+        layout = _layout_of(model)
         self.model = model
         self.size = model.table.size
         self.undefined_zeros = undefined_read == "zeros"
-        self.factory = initial_image(model, firmware)
+        self.factory = bytearray(layout.image(model, firmware))
         self.data = bytearray(self.factory)
         #: Bumped by every stored write; the motor model re-reads its parameters when it moves.
         self.version = 0
-        self._defined = bytes(0 if model.table.item_at(a) is None else 1 for a in range(self.size))
-        data_items = [it for it in model.table if it.name.startswith("indirect_data_")]
-        addr_items = [it for it in model.table if it.name.startswith("indirect_address_")]
-        self._ind_start = min((it.address for it in data_items), default=0)
-        self._ind_end = self._ind_start + len(data_items)
-        self._ind_addr_start = min((it.address for it in addr_items), default=0)
+        self._defined = layout.defined
+        self._ind_start, self._ind_end = layout.ind_start, layout.ind_end
+        self._ind_addr_start = layout.ind_addr_start
         # name -> (unpack_from, pack_into, address): get/set without Item lookups (hot path).
-        self._codec = {
-            it.name: (it.struct.unpack_from, it.struct.pack_into, it.address) for it in model.table
-        }
-        #: Address -> Slot of every whole item a Write may address directly (not Indirect Data).
-        self.slots = {
-            it.address: Slot(it, self._codec)
-            for it in model.table
-            if not self._ind_start <= it.address < self._ind_end
-        }
+        self._codec = layout.codec
+        #: Address -> Slot of every whole item a Write may address directly (not Indirect
+        #: Data); shared by the model's memories (do not modify it).
+        self.slots = layout.slots
 
     def item(self, name: str) -> Item:
         """The model's item called ``name``."""

@@ -26,6 +26,17 @@ BIT_OVERHEATING = 0x04
 class Thermal:
     """Temperature [degC], input voltage [V], time [s] and the errors they show."""
 
+    __slots__ = (
+        "_held_current_a",
+        "_temperature_c",
+        "_time_s",
+        "config",
+        "detected_errors",
+        "held_dt_s",
+        "held_steps",
+        "voltage_v",
+    )
+
     def __init__(self, config: DeviceConfig) -> None:
         self.config = config
         self._temperature_c = config.ambient_temperature_c
