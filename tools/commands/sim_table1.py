@@ -95,12 +95,12 @@ def render(table: SimTable1) -> str:
     for name, cells in table.rows.items():
         lines.append(f"{name:<11}" + "".join(f"{_text(x):>{width}}" for x in cells))
     paper = [PAPER_RMS_M[n] for n in ("fixed", "optimized")]
-    lines.append(f"{'paper':<11}" + "".join(
+    lines.append(f"{'paper f/o':<11}" + "".join(
         f"{f'{a:.4f} / {b:.4f}':>{width}}" for a, b in zip(paper[0], paper[1], strict=False)))
     ratios = [table.ratio(k) for k in range(len(heads))]
     lines.append(f"{'opt/fixed':<11}" + "".join(
         f"{('-' if math.isnan(r) else f'{r:.2f}'):>{width}}" for r in ratios))
-    lines.append(f"{'paper':<11}{PAPER_RATIO['no_push']:>{width}.2f}"
+    lines.append(f"{'paper o/f':<11}{PAPER_RATIO['no_push']:>{width}.2f}"
                  f"{PAPER_RATIO['push_50n']:>{width}.2f}{'(fixed: NaN)':>{width}}")
     lines.append("single support of the pushed step [s] (mean of survivors):")
     for name, cells in table.rows.items():
