@@ -36,19 +36,20 @@ class InProcessTransport:
         self.last_wire_time_s = 0.0
         self.last_transaction: Transaction | None = None
         self._busy_until_s = 0.0
-        self._queue: deque[tuple[float, memoryview]] = deque()
+        self._queue: deque[tuple[float, bytes]] = deque()
         self._closed = False
 
     def write(self, data: bytes | bytearray | memoryview) -> None:
         """Send ``data``; the chain executes every instruction it completes."""
         if self._closed:
             raise DxlSimError(f"{self.chain.name}: write on a closed transport")
-        start = max(self.now_s, self._busy_until_s)
+        now = self.now_s
+        start = max(now, self._busy_until_s)
         total = 0.0
+        queue, timing = self._queue, self.timing
         for tx in self.chain.process(data):
             for reply in tx.replies:
-                arrival = start + reply.end_s if self.timing else self.now_s
-                self._queue.append((arrival, memoryview(reply.data)))
+                queue.append((start + reply.end_s if timing else now, reply.data))
             start += tx.duration_s
             total += tx.duration_s
             self.last_transaction = tx
@@ -68,12 +69,13 @@ class InProcessTransport:
             if arrival > deadline:
                 break
             take = min(size - count, len(chunk))
-            buffer[count : count + take] = chunk[:take]
-            count += take
             if take == len(chunk):
+                buffer[count : count + take] = chunk
                 queue.popleft()
             else:
+                buffer[count : count + take] = chunk[:take]
                 queue[0] = (arrival, chunk[take:])
+            count += take
             self.now_s = max(self.now_s, arrival)
             if count >= min_size and (not queue or queue[0][0] > self.now_s):
                 break
