@@ -160,8 +160,9 @@ class ChainMaster:
         """Read and decode the replies; returns the number of fresh motors.
 
         ``timeout_s == 0`` takes only the bytes already waiting (``min_size`` 0), so that a
-        serial port never sees another read timeout than the chain's own: a port
-        reconfigures itself (tcsetattr) on every change, which on a pty costs replies.
+        serial port never sees another read timeout than the chain's own: pyserial
+        reconfigures the port (tcsetattr, and flock for an exclusive port) on every change of
+        its timeout, about 30 us on a pty and a USB control transfer on an adapter.
         """
         size = self.reply_size
         minimum = size if timeout_s > 0.0 else 0

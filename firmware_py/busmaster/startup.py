@@ -66,6 +66,7 @@ class _Checker:
         self.config = config
         self.problems: list[MotorProblem] = []
         self.result = ChainStart()
+        self._scratch = bytearray(4096)
 
     def problem(self, motor: MotorEntry | None, what: str) -> None:
         dxl_id = None if motor is None else motor.dxl_id
@@ -73,13 +74,24 @@ class _Checker:
         self.problems.append(MotorProblem(self.layout.name, dxl_id, joint, what))
 
     def retried(self, step: Callable[[], _T]) -> _T:
-        """``step()``, again after a lost or corrupt reply, ``startup_attempts`` times in all."""
+        """``step()``, again after a lost or corrupt reply, ``startup_attempts`` times in all.
+
+        Before a retry the line is left to settle for one reply margin and then flushed: a
+        late reply to the failed request must not be taken for the retry's.
+        """
         for _ in range(self.config.startup_attempts - 1):
             try:
                 return step()
             except (NoReplyError, CorruptReplyError):
                 self.result.retries += 1
+                self.settle()
         return step()
+
+    def settle(self) -> None:
+        """Swallow whatever arrives within one start-up reply margin, then flush the input."""
+        transport = self.client.transport
+        transport.read_into(self._scratch, len(self._scratch), self.config.startup_margin_s)
+        transport.flush_input()
 
     def attempt(self, motor: MotorEntry, doing: str, step: Callable[[], object]) -> bool:
         """Run one exchange (retried); a bus error becomes a problem. True if it worked."""

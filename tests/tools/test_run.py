@@ -112,8 +112,45 @@ def read_endpoints(process: subprocess.Popen[str]) -> dict[str, str]:
     return dict(line.split(" ", 1) for line in lines)
 
 
+#: The served robot must answer the three chains' Sync Reads this fast (p90 of the slowest
+#: chain, requests every 5 ms) for a 5 ms cycle to be possible at all.
+MAX_EMULATOR_P90_MS = 3.0
+
+
+def emulator_latency_ms(endpoints: dict[str, str], cycles: int = 200) -> float:
+    """p90 [ms] of the slowest chain's Sync Read round trip, all three requested together."""
+    import serial
+
+    from protocol.dxl import build_sync_read
+    from protocol.robot import load_robot_description
+
+    description = load_robot_description()
+    chains = []
+    for name in description.chains:
+        ids = [j.motor.dxl_id for j in description.actuated_joints if j.motor.chain == name]
+        port = serial.Serial(endpoints[name], 4_000_000, timeout=0.05)
+        chains.append((port, build_sync_read(611, 12, ids), len(ids) * 23))
+    late: list[list[float]] = [[] for _ in chains]
+    try:
+        for _ in range(cycles):
+            sent = []
+            for port, request, _ in chains:
+                port.reset_input_buffer()
+                port.write(request)
+                sent.append(time.perf_counter())
+            for k, (port, _, size) in enumerate(chains):
+                got = port.read(size)
+                late[k].append((time.perf_counter() - sent[k]) * 1e3 if len(got) == size else 50.0)
+            time.sleep(0.004)
+    finally:
+        for port, _, _ in chains:
+            port.close()
+    return max(float(np.percentile(values, 90)) for values in late)
+
+
 @pytest.mark.slow
 def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfway() -> None:
+    """Skipped (with the figure) where the served robot itself is too slow for 200 Hz."""
     import zenoh
 
     from firmware_py.telemetry.zenoh_config import zenoh_config
@@ -132,6 +169,12 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
     ) as server:
         try:
             endpoints = read_endpoints(server)
+            latency_ms = emulator_latency_ms(endpoints)
+            if latency_ms > MAX_EMULATOR_P90_MS:
+                pytest.skip(
+                    f"the served robot answers Sync Reads in p90 {latency_ms:.1f} ms here (more "
+                    f"than {MAX_EMULATOR_P90_MS} ms): a 5 ms cycle cannot be served"
+                )
             ports = ",".join(endpoints[name] for name in ("right_leg", "left_leg", "arms"))
             run_cmd = [*STRIDER, "run", "--port", ports, "--can", f"slcan:{endpoints['can']}"]
             run_cmd += ["--duration", "5", "--zenoh-listen", endpoint, "--json"]

@@ -162,6 +162,7 @@ class AllocationRun(LockstepRun):
         )
         super().__init__(config, stages=stages)
         self.blocks = [0, 0, 0]
+        self.snapshot_blocks = 0
         self.snapshots: list[tracemalloc.Snapshot | None] = [None, None, None]
         self.cycle = 0
         self.collections = 0
@@ -170,8 +171,10 @@ class AllocationRun(LockstepRun):
     def _advance(self, dt_ns: int) -> None:
         index = self.marks.get(self.cycle)
         if index is not None:
-            self.blocks[index] = sys.getallocatedblocks()
-            self.snapshots[index] = tracemalloc.take_snapshot()
+            before = sys.getallocatedblocks()
+            self.blocks[index] = before - self.snapshot_blocks  # the snapshots kept are not
+            self.snapshots[index] = tracemalloc.take_snapshot()  # the loop's growth
+            self.snapshot_blocks += sys.getallocatedblocks() - before
             if index == 0:
                 self.states.append(int(self.app.safety.state))  # type: ignore[union-attr]
         self.sim.advance(dt_ns)
@@ -260,6 +263,7 @@ def bench_cycle(
     )
     # A leak of one block per cycle would add 9 N between the two windows.
     figures["firmware_growth_scaling_blocks"] = scaling
+    figures["firmware_growth_blocks_per_cycle"] = scaling / (9 * allocation_cycles)
     figures["zero_growth"] = scaling <= ZERO_GROWTH_TOLERANCE_BLOCKS
     return figures
 
@@ -277,7 +281,8 @@ def format_report(f: dict[str, object]) -> str:
             f"  baseline (no estimation, joint PD only): median {f['baseline_median_us']:.0f} us, "
             f"p99 {f['baseline_p99_us']:.0f} us; ratio {f['ratio_to_baseline']:.2f}x",
             f"  firmware blocks growth: {f['firmware_blocks_growth_n_cycles']} over {n} cycles, "
-            f"{f['firmware_blocks_growth_10n_cycles']} over {10 * int(n)} ({growth}; "  # type: ignore[call-overload]
+            f"{f['firmware_blocks_growth_10n_cycles']} over {10 * int(n)} ({growth}: "  # type: ignore[call-overload]
+            f"{f['firmware_growth_blocks_per_cycle']:.3f} blocks per cycle; "
             f"{f['gc_collections_in_loop']} collections in the loop)",
             f"  whole loop incl. simulator: {f['allocated_blocks_growth_n_cycles']} / "
             f"{f['allocated_blocks_growth_10n_cycles']} blocks (under tracemalloc)",
