@@ -68,8 +68,9 @@ def crc16_of(data: bytes, start: int = 0, end: int | None = None, crc: int = 0) 
     return crc
 
 
-def _split(data: bytes, max_length: int) -> list[Packet] | None:
-    """Whole unstuffed instruction packets with good CRCs filling ``data``, else ``None``."""
+def _split(data: bytes, max_length: int, known: dict[bytes, Known]) -> list[Packet] | None:
+    """Whole unstuffed instruction packets with good CRCs filling ``data``, else ``None``
+    (a packet in ``known`` is that packet: it passed these checks when it was first seen)."""
     out = []
     pos, size = 0, len(data)
     while pos < size:
@@ -78,6 +79,12 @@ def _split(data: bytes, max_length: int) -> list[Packet] | None:
         dxl_id = data[pos + 4]
         length = data[pos + 5] | data[pos + 6] << 8
         end = pos + 7 + length
+        raw = data[pos:end]
+        hit = known.get(raw)
+        if hit is not None:
+            out.append(hit[0])
+            pos = end
+            continue
         if (
             (dxl_id > MAX_ID and dxl_id != BROADCAST_ID)
             or not 3 <= length <= max_length
@@ -87,7 +94,7 @@ def _split(data: bytes, max_length: int) -> list[Packet] | None:
             or crc16_of(data, pos, end - 2) != data[end - 2] | data[end - 1] << 8
         ):
             return None
-        out.append(Packet(dxl_id, data[pos + 7], None, data[pos + 8 : end - 2], data[pos:end]))
+        out.append(Packet(dxl_id, data[pos + 7], None, data[pos + 8 : end - 2], raw))
         pos = end
     return out
 
@@ -109,7 +116,7 @@ class ChainParser(StreamParser):
             self.stats.packets += 1
             self._base += len(raw)
             return [hit[0]]
-        packets = _split(raw, self.max_length)
+        packets = _split(raw, self.max_length, self.known)
         if packets is None:
             return super().feed(raw)
         self.stats.packets += len(packets)
