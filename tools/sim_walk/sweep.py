@@ -4,8 +4,8 @@ The LIP sweep's method (:mod:`firmware_py.lipsim.sweep`) on the whole robot: for
 (push direction, onset phase in the single support of ``step``, bin centres
 ``(j + 0.5) / phases``) the largest force held ``duration_s`` that the walk survives (every
 step taken, no fall) is found by bisection between 0 and ``max_force_n`` to within
-``tolerance_n``, for fixed and for optimized timing. A cell whose walk falls without any push
-reports -1 (no survivable push). Cells run in ``jobs`` worker processes; the result does not
+``tolerance_n``, for fixed and for optimized timing. The unpushed walk of each timing is run
+once, first: if it falls, every cell of that timing reports -1 (no survivable push). Cells run in ``jobs`` worker processes; the result does not
 depend on how many.
 """
 
@@ -68,14 +68,13 @@ def survives(config: SimSweepConfig, timing: Timing, force_n: float, direction_d
     return run_sim_walk(walk).result.survived
 
 
-def max_force(config: SimSweepConfig, timing: Timing, direction_deg: float, phase: float
-              ) -> tuple[float, int]:
+def max_force(config: SimSweepConfig, timing: Timing, direction_deg: float, phase: float,
+              unpushed_survives: bool) -> tuple[float, int]:
     """The largest force survived [N] (bisection), and the walks it took."""
-    walks = 1
-    if not survives(config, timing, 0.0, direction_deg, phase):
-        return FALLS_UNPUSHED_N, walks
+    if not unpushed_survives:
+        return FALLS_UNPUSHED_N, 0
     low, high = 0.0, config.max_force_n
-    walks += 1
+    walks = 1
     if survives(config, timing, high, direction_deg, phase):
         return high, walks
     while high - low > config.tolerance_n:
@@ -86,18 +85,21 @@ def max_force(config: SimSweepConfig, timing: Timing, direction_deg: float, phas
     return low, walks
 
 
-def sweep_cell(args: tuple[SimSweepConfig, float, float]) -> SimSweepCell:
+def sweep_cell(args: tuple[SimSweepConfig, float, float, dict[Timing, bool]]) -> SimSweepCell:
     """Both timings' limits of one cell (a worker's task)."""
-    config, direction, phase = args
-    fixed, n_fixed = max_force(config, Timing.FIXED, direction, phase)
-    optimized, n_optimized = max_force(config, Timing.OPTIMIZED, direction, phase)
+    config, direction, phase, unpushed = args
+    fixed, n_fixed = max_force(config, Timing.FIXED, direction, phase, unpushed[Timing.FIXED])
+    optimized, n_optimized = max_force(config, Timing.OPTIMIZED, direction, phase,
+                                       unpushed[Timing.OPTIMIZED])
     return SimSweepCell(direction, phase, fixed, optimized, n_fixed + n_optimized)
 
 
 def run_sweep(config: SimSweepConfig, progress: Callable[[int], None] | None = None
               ) -> tuple[SimSweepCell, ...]:
     """Every cell, direction-major."""
-    tasks = [(config, d, p) for d in config.directions_deg for p in config.phase_centres]
+    unpushed = {t: survives(config, t, 0.0, 0.0, 0.0) for t in (Timing.FIXED, Timing.OPTIMIZED)}
+    tasks = [(config, d, p, unpushed) for d in config.directions_deg
+             for p in config.phase_centres]
     cells = []
     if config.jobs > 1:
         with ProcessPoolExecutor(config.jobs) as pool:
