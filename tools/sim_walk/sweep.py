@@ -5,8 +5,8 @@ The LIP sweep's method (:mod:`firmware_py.lipsim.sweep`) on the whole robot: for
 ``(j + 0.5) / phases``) the largest force held ``duration_s`` that the walk survives (every
 step taken, no fall) is found by bisection between 0 and ``max_force_n`` to within
 ``tolerance_n``, for fixed and for optimized timing. The unpushed walk of each timing is run
-once, first: if it falls, every cell of that timing reports -1 (no survivable push). Cells run in ``jobs`` worker processes; the result does not
-depend on how many.
+once, first: if it falls, every cell of that timing reports -1 (no survivable push). Cells
+run in ``jobs`` worker processes; the result does not depend on how many.
 """
 
 from __future__ import annotations
