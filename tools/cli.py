@@ -16,6 +16,7 @@ from tools.errors import CliError
 # Help for the command groups (a group is the first word of a multi-word subcommand).
 GROUP_HELP = {
     "bench": "benchmarks that print figures (and JSON with --json)",
+    "dev": "development harnesses: the walking controller on the plant without the buses",
     "lip": "the linear inverted pendulum walking model: walks and push sweeps",
     "sim": "the emulated robot: serve it, walk it, run the paper's experiments",
 }
