@@ -4,8 +4,9 @@
 each cycle: the IMU attitude filter (:mod:`.attitude`), foot contacts with hysteresis
 (:mod:`.contact`), leg forward kinematics and stance-foot odometry of the floating base
 (:mod:`.odometry`), the measured CoP from the ankle F/T wrenches (:mod:`.cop`), the CoM Kalman
-filter and the DCM (:mod:`.com_filter`), and push detection (:mod:`.push`). Every threshold and
-noise level is in :mod:`.config`.
+filter and the DCM (:mod:`.com_filter`), the external force from the momentum balance
+(:mod:`.external_force`), and push detection (:mod:`.push`). Every threshold and noise level is
+in :mod:`.config`.
 """
 
 from firmware_py.estimation.config import (
@@ -14,6 +15,7 @@ from firmware_py.estimation.config import (
     ContactConfig,
     EstimatorConfig,
     EstimatorConfigError,
+    ExternalForceConfig,
     OdometryConfig,
     PushConfig,
 )
@@ -25,6 +27,7 @@ __all__ = [
     "ContactConfig",
     "EstimatorConfig",
     "EstimatorConfigError",
+    "ExternalForceConfig",
     "OdometryConfig",
     "PushConfig",
     "StateEstimator",

@@ -144,8 +144,45 @@ class ComFilterConfig:
 
 
 @dataclass(frozen=True)
+class ExternalForceConfig:
+    """Momentum-balance observer of the external force (:mod:`~.external_force`).
+
+    - ``gain_per_s``: observer gain K [1/s]: the estimate follows the external force as a
+      first-order lag of time constant 1/K (150/s: 6.7 ms; three quarters of a step after one
+      5 ms cycle). At most 1/dt is used (the plain residual, the noisiest).
+    - ``median_of_three``: the residual goes through a median of its last three values first,
+      which takes out single-cycle outliers (impacts between two samples) and delays a step
+      by one cycle.
+    - ``bias_time_constant_s``: the horizontal estimate's slowly varying offset (the F/T
+      sensors' turn-on bias, the weight leaking into the horizontal through the attitude's
+      tilt error: together ~10 N) is learned and removed with this time constant [s]. None:
+      not learned.
+    - ``bias_initial_s``: over the first this-long [s] the offset is the running mean of the
+      estimate, never paused (the push detector's warm-up: the robot stands or is held still).
+    - ``bias_freeze_force_n``: after that the offset is not learned while the compensated
+      horizontal estimate is above this [N] (a push is not an offset).
+    """
+
+    gain_per_s: float = 150.0
+    median_of_three: bool = True
+    bias_time_constant_s: float | None = 2.0
+    bias_initial_s: float = 0.5
+    bias_freeze_force_n: float = 15.0
+
+    def __post_init__(self) -> None:
+        _require_positive(self, allow_zero=("bias_initial_s",))
+        tau = self.bias_time_constant_s
+        if tau is not None and not (math.isfinite(tau) and tau > 0.0):
+            raise EstimatorConfigError(
+                f"ExternalForceConfig.bias_time_constant_s: must be None or finite and > 0, "
+                f"got {tau}"
+            )
+
+
+@dataclass(frozen=True)
 class PushConfig:
-    """Push detection: a jump of the DCM away from the plan, or an unexplained DCM rate.
+    """Push detection: a jump of the DCM away from the plan, an unexplained DCM rate, or an
+    external force from the momentum balance.
 
     - ``dcm_error_threshold_m``: |dcm - dcm_desired| above this is a push [m].
     - ``dcm_rate_threshold_m_s``: |d(dcm)/dt - omega (dcm - cop)| above this is a push [m/s]:
@@ -153,8 +190,13 @@ class PushConfig:
       0.2 m/s is a 35 N horizontal force on the 45 kg robot.
     - ``rate_confirm_cycles``: the rate must stay above its threshold this many cycles in a
       row (a foot landing hard spikes it for one cycle).
-    - ``rearm_fraction``: after a detection both criteria must fall below this fraction of
-      their thresholds before the next push can be detected (one count per excursion).
+    - ``external_force_enabled``: use the momentum-balance criterion: the horizontal external
+      force estimate (:class:`ExternalForceConfig`) above ``external_force_threshold_n`` [N]
+      for ``external_force_confirm_cycles`` cycles in a row. On the walking robot it is the
+      criterion that works: walking alone moves the DCM off its one-cycle LIP prediction by up
+      to 7 mm, where a 100 N push adds 2.9 mm, while the force estimate stays within ~10 N.
+    - ``rearm_fraction``: after a detection every criterion must fall below this fraction of
+      its threshold before the next push can be detected (one count per excursion).
     - ``refractory_s``: and at least this long after the last detection [s].
     - ``warmup_s``: no detection before the filters have run this long [s].
     """
@@ -162,6 +204,9 @@ class PushConfig:
     dcm_error_threshold_m: float = 0.03
     dcm_rate_threshold_m_s: float = 0.2
     rate_confirm_cycles: int = 2
+    external_force_enabled: bool = True
+    external_force_threshold_n: float = 35.0
+    external_force_confirm_cycles: int = 4
     rearm_fraction: float = 0.5
     refractory_s: float = 0.3
     warmup_s: float = 0.5
@@ -186,6 +231,7 @@ class EstimatorConfig:
     odometry: OdometryConfig = field(default_factory=OdometryConfig)
     com_filter: ComFilterConfig = field(default_factory=ComFilterConfig)
     push: PushConfig = field(default_factory=PushConfig)
+    external_force: ExternalForceConfig = field(default_factory=ExternalForceConfig)
 
     def __post_init__(self) -> None:
         _require_positive(self)

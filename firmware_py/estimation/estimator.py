@@ -10,12 +10,18 @@ One :meth:`StateEstimator.update` per cycle, in this order:
 4. measured CoP: per foot in contact from its F/T wrench, in world, and combined;
 5. CoM Kalman filter (:class:`~firmware_py.estimation.com_filter.ComStateFilter`): the
    kinematic CoM, the IMU's acceleration carried to the CoM; DCM = c + v / omega;
-6. push detection against ``state.plan.dcm_desired_in_world_m``.
+6. the external force from the momentum balance
+   (:class:`~firmware_py.estimation.external_force.ExternalForceObserver`): the IMU's
+   acceleration carried to the CoM, the F/T forces turned into world axes with the feet's
+   estimated orientation, the sole plates' momentum below the sensors;
+7. push detection against ``state.plan.dcm_desired_in_world_m`` and on that force.
 
 It writes ``state.estimate`` in place and keeps the rest for the controller and for tests:
 ``pelvis_quaternion_wxyz``, ``odometry`` (its ``q``, base position, feet poses), ``v`` (the
 pinocchio velocity: pelvis origin velocity and angular velocity in pelvis axes, joint rates),
-``base_velocity_in_world_m_s``, ``contacts``, ``com.acceleration_m_s2``, ``push``. A foot out
+``base_velocity_in_world_m_s``, ``contacts``, ``com.acceleration_m_s2``, ``push``,
+``external_force`` and its ``external_force_in_world_n`` (3 entries [N], world axes, the
+horizontal offset removed; the same array every cycle, for telemetry). A foot out
 of contact gets its sole centre as its CoP (there is no pressure to measure); with no foot in
 contact the combined CoP keeps its last value. No per-cycle allocation survives a call.
 """
@@ -37,6 +43,7 @@ from firmware_py.estimation.cop import (
     sensor_height_above_sole_m,
     vertical_force_in_world_n,
 )
+from firmware_py.estimation.external_force import BelowSensorMomentum, ExternalForceObserver
 from firmware_py.estimation.odometry import LegOdometry
 from firmware_py.estimation.push import PushDetector, dcm_error_m, unexplained_dcm_rate_m_s
 from firmware_py.estimation.quaternion import quaternion_multiply_wxyz
@@ -76,8 +83,15 @@ class StateEstimator:
         self.contacts = FootContacts(c.contact)
         self.odometry = LegOdometry(model, c.odometry)
         self.com = ComStateFilter(c.com_filter)
-        self.push = PushDetector(c.push)
         mounting, self.sensor_height_m = self._fixed_geometry()
+        self.below_sensors = BelowSensorMomentum(model, self.description)
+        self.external_force = ExternalForceObserver(
+            c.external_force, model.total_mass_kg, self.below_sensors.total_kg, c.gravity_m_s2
+        )
+        self.external_force_in_world_n = self.external_force.force_in_world_n
+        self.push = PushDetector(
+            c.push, dcm_per_impulse_m_per_n_s=1.0 / (model.total_mass_kg * self.omega_per_s)
+        )
         self._imu_in_pelvis_conjugate_wxyz, self._rotation_imu_to_pelvis = mounting
         self.pelvis_quaternion_wxyz = np.array([1.0, 0.0, 0.0, 0.0])
         self.pelvis_angular_velocity_rad_s = np.zeros(3)  # pelvis axes
@@ -87,6 +101,8 @@ class StateEstimator:
         self.foot_vertical_force_n = [0.0, 0.0]  # LEFT, RIGHT: world z [N], this cycle
         self._cop_in_sensor = np.zeros(3)
         self._cop_in_world = np.zeros(3)
+        self._force_in_world_n = np.zeros(3)
+        self.sensor_force_in_world_n = np.zeros(3)  # both F/T forces added, world axes [N]
 
     def _fixed_geometry(self) -> tuple[tuple[np.ndarray, np.ndarray], tuple[float, float]]:
         """The IMU's mounting in the pelvis (conjugate quaternion w x y z, rotation IMU ->
@@ -113,6 +129,7 @@ class StateEstimator:
         self.contacts.reset()
         self.odometry.reset()
         self.com.reset()
+        self.external_force.reset()
         self.push.reset()
 
     def update(self, state: RobotState, dt_s: float) -> None:
@@ -165,12 +182,29 @@ class StateEstimator:
             dt_s,
         )
         self._write_com_and_velocity(state)
+        self._sensor_forces_in_world(left, right)
+        self.external_force.update(
+            self.imu_acceleration_in_world_m_s2,
+            odometry.com_minus_imu_rate_m_s,
+            self.below_sensors.update(odometry.com_velocity_relative_m_s),
+            self.sensor_force_in_world_n,
+            dt_s,
+        )
         error = dcm_error_m(e.dcm_in_world_m, state.plan.dcm_desired_in_world_m)
         rate = unexplained_dcm_rate_m_s(
             e.com_position_in_world_m, com.acceleration_m_s2, e.cop_measured_in_world_m,
             self.omega_per_s,
         )  # fmt: skip
-        self.push.update(error, rate, state.time_ns, dt_s, e)
+        self.push.update(error, rate, state.time_ns, dt_s, e, self.external_force.horizontal_n)
+
+    def _sensor_forces_in_world(self, left: ForceTorqueState, right: ForceTorqueState) -> None:
+        """Both F/T forces in world axes (each turned with its foot's estimated orientation),
+        added into ``sensor_force_in_world_n``."""
+        rotations = self.odometry.rotation_ft_to_world
+        total, one = self.sensor_force_in_world_n, self._force_in_world_n
+        np.matmul(rotations[LEFT], left.force_n, out=total)
+        np.matmul(rotations[RIGHT], right.force_n, out=one)
+        total += one
 
     def _measured_cop(
         self, e: EstimateState, left: ForceTorqueState, right: ForceTorqueState

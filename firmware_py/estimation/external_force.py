@@ -1,0 +1,239 @@
+"""The external force on the robot from its momentum balance (a disturbance observer).
+
+Newton on the robot above the ankle F/T sensors (all of it but the sole plates below them):
+
+    m_above a_above = F_left + F_right + m_above g + f_ext,
+    m_above a_above = m_above a_com - d/dt q,      q = sum_i m_i (v_i - c_dot),
+
+``m_above = m - sum_i m_i`` (``m_i``, ``v_i``: the mass below sensor i and the velocity of its
+CoM; ``c_dot`` the whole-body CoM's), ``F_i`` the sensor forces (foot on leg) in world axes,
+``g = (0, 0, -g)``. The plates' weight (0.3 kg each on Strider, 6 N together) never passes
+through the sensors; a swing plate's inertia does (most of all as the foot stops at a
+touchdown), and ``q``, from the leg kinematics alone, takes it out.
+
+The CoM acceleration is the one the CoM filter is given: the IMU's, gravity removed, carried to
+the CoM with the kinematics (``a_imu + d^2/dt^2 (c - p_imu)``). Not the filter's estimate: the
+IMU's acceleration and the F/T forces are turned into world axes with the same attitude
+estimate, so a tilt error ``delta`` leaks the weight ``m g delta`` into both and cancels from
+the residual ``m_above a_com - F - m_above g``; the filter's velocity is held to the kinematic
+CoM and does not carry the leak, so a balance on it reads the whole ``m g delta`` (the
+attitude drifts by degrees while walking: 8 N per degree). On the walking whole robot that
+balance also keeps 20-30 N of walking in it, this one 5-15 N.
+
+The observer, per cycle of ``dt``:
+
+    r_k = m_above (a_com - g) - (q_k - q_(k-1)) / dt - F_k                       [N]
+    f_hat_k = (1 - K dt) f_hat_(k-1) + K dt median(r_k, r_(k-1), r_(k-2)),
+
+a first-order lag of time constant 1/K: the generalised-momentum observer ``f_hat = K (p -
+p_hat)``, ``d/dt p_hat = F + m_above g + f_hat``, with the momentum ``p`` integrated from the
+measured acceleration, written as the filter of its residual (no growing integral). The median
+of three (optional) takes out single-cycle outliers: an impact between two samples puts up to
+1000 N into one cycle's acceleration that the sampled F/T force does not match, and a push
+lasts; it delays a step by one cycle. ``K dt`` is cut to 1 (the plain residual).
+
+The horizontal estimate keeps a slowly varying offset: the F/T sensors' turn-on biases (2 N per
+axis each) and what is left of the tilt leak. It is learned: the running mean over the first
+``bias_initial_s``, then a first-order filter of time constant ``bias_time_constant_s`` that
+pauses while the compensated force is above ``bias_freeze_force_n`` (a push is not learned). A
+steady external force (a lean against a wall) is eventually taken for an offset too, which is
+what push detection wants. Allocation-free after construction.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from firmware_py.errors import FirmwareError
+from firmware_py.estimation.config import ExternalForceConfig
+from firmware_py.estimation.contact import SIDES
+from firmware_py.model import RobotModel
+from protocol.robot import RobotDescription
+
+LOCAL_WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+def mass_below_sensor(description: RobotDescription, side: str) -> tuple[float, list[str]]:
+    """The mass [kg] below foot ``side``'s F/T sensor and the links that carry it (the child
+    of the sensor's joint and every link hanging from it)."""
+    joint_name = description.ft_sensor(description.foot(side).ft_sensor).joint
+    joint = next((j for j in description.joints if j.name == joint_name), None)
+    if joint is None:
+        raise FirmwareError(f"F/T sensor of foot {side!r}: no joint {joint_name!r}")
+    links = [joint.child]
+    for link in links:  # grows while it is walked: breadth-first down the tree
+        links.extend(j.child for j in description.joints if j.parent == link)
+    return sum(description.link(name).mass_kg for name in links), links
+
+
+def median_of_three(a: float, b: float, c: float) -> float:
+    """The middle one of three numbers."""
+    return max(min(a, b), min(max(a, b), c))
+
+
+class BelowSensorMomentum:
+    """``q = sum_i m_i (v_i - c_dot)`` [kg m/s], world axes: the momentum of the parts below the
+    F/T sensors relative to the CoM, from the leg kinematics alone.
+
+    Each part is taken as rigid with its sensor frame (the sole plate; nothing actuated below
+    the sensor), its CoM placed from the neutral configuration. :meth:`update` reads the frame
+    velocities of the last forward kinematics on ``model.data`` (the odometry's: base origin
+    held still, so the base velocity cancels from ``v_i - c_dot``).
+    """
+
+    def __init__(self, model: RobotModel, description: RobotDescription) -> None:
+        self.model = model
+        self.masses_kg = np.zeros(2)
+        self.com_in_sensor_m = np.zeros((2, 3))
+        self._ft_ids = tuple(model.ft_frame_id[side] for side in SIDES)
+        model.update_kinematics(model.neutral_configuration())
+        placements = model.data.oMf
+        for i, side in enumerate(SIDES):
+            mass, links = mass_below_sensor(description, side)
+            sensor = placements[self._ft_ids[i]].inverse()
+            for name in links:
+                link = description.link(name)
+                com = placements[model.frame_id(name)].act(np.array(link.com_in_link_m))
+                self.com_in_sensor_m[i] += link.mass_kg * sensor.act(com)
+            self.masses_kg[i] = mass
+            if mass > 0.0:
+                self.com_in_sensor_m[i] /= mass
+        self.total_kg = float(self.masses_kg.sum())
+        self.momentum_kg_m_s = np.zeros(3)
+        self._offset_m = np.zeros(3)
+
+    def update(self, com_velocity_relative_m_s: np.ndarray) -> np.ndarray:
+        """``q`` into ``momentum_kg_m_s`` from ``c_dot`` with the base origin held [m/s]."""
+        model, data = self.model.model, self.model.data
+        out, r = self.momentum_kg_m_s, self._offset_m
+        total = self.total_kg
+        out[0] = -total * float(com_velocity_relative_m_s[0])
+        out[1] = -total * float(com_velocity_relative_m_s[1])
+        out[2] = -total * float(com_velocity_relative_m_s[2])
+        for i in (0, 1):
+            frame = self._ft_ids[i]
+            motion = pin.getFrameVelocity(model, data, frame, LOCAL_WORLD_ALIGNED)
+            np.matmul(data.oMf[frame].rotation, self.com_in_sensor_m[i], out=r)
+            w, v, m = motion.angular, motion.linear, float(self.masses_kg[i])
+            out[0] += m * float(v[0] + w[1] * r[2] - w[2] * r[1])
+            out[1] += m * float(v[1] + w[2] * r[0] - w[0] * r[2])
+            out[2] += m * float(v[2] + w[0] * r[1] - w[1] * r[0])
+        return out
+
+
+class ExternalForceObserver:
+    """The momentum observer and its horizontal offset (see the module docstring).
+
+    After :meth:`update`: ``force_in_world_n`` (3; x and y with the learned offset removed:
+    what push detection uses), ``raw_force_in_world_n`` (3, the observer's own),
+    ``bias_xy_n`` (2, the learned offset), ``horizontal_n`` (|force x y| [N]) and
+    ``residual_n`` (3, this cycle's ``r``).
+    """
+
+    def __init__(
+        self,
+        config: ExternalForceConfig,
+        total_mass_kg: float,
+        mass_below_sensors_kg: float,
+        gravity_m_s2: float,
+    ) -> None:
+        self.config = config
+        self.mass_above_sensors_kg = total_mass_kg - mass_below_sensors_kg
+        self.gravity_m_s2 = gravity_m_s2
+        self.force_in_world_n = np.zeros(3)
+        self.raw_force_in_world_n = np.zeros(3)
+        self.bias_xy_n = np.zeros(2)
+        self.horizontal_n = 0.0
+        self.residual_n = np.zeros(3)
+        self.com_acceleration_m_s2 = np.zeros(3)  # measured: IMU carried to the CoM
+        self._residuals = np.zeros((3, 3))  # the last three r, rows: newest first
+        self._previous_rate_m_s = np.zeros(3)
+        self._previous_momentum = np.zeros(3)
+        self.reset()
+
+    def reset(self) -> None:
+        """The next update starts over: no force, no offset."""
+        self.started = False
+        self.elapsed_s = 0.0
+        self._cycles = 0
+        for array in (self.force_in_world_n, self.raw_force_in_world_n, self.bias_xy_n,
+                      self.residual_n, self._residuals):  # fmt: skip
+            array[:] = 0.0
+        self.horizontal_n = 0.0
+
+    def update(
+        self,
+        imu_acceleration_in_world_m_s2: np.ndarray,
+        com_minus_imu_rate_m_s: np.ndarray,
+        below_sensor_momentum_kg_m_s: np.ndarray,
+        sensor_force_in_world_n: np.ndarray,
+        dt_s: float,
+    ) -> None:
+        """One cycle of ``dt_s`` [s]: the IMU's acceleration in world, gravity removed [m/s^2],
+        the rate of (CoM - IMU position) from the kinematics [m/s], ``q`` [kg m/s] and both
+        sensors' forces added up in world axes [N]."""
+        rate, q = com_minus_imu_rate_m_s, below_sensor_momentum_kg_m_s
+        if not self.started:
+            np.copyto(self._previous_rate_m_s, rate)
+            np.copyto(self._previous_momentum, q)
+            self.started = True
+            return
+        a, r, m = self.com_acceleration_m_s2, self.residual_n, self.mass_above_sensors_kg
+        inverse_dt = 1.0 / dt_s
+        for k in (0, 1, 2):
+            a[k] = float(imu_acceleration_in_world_m_s2[k]) + inverse_dt * float(
+                rate[k] - self._previous_rate_m_s[k]
+            )
+            r[k] = (
+                m * float(a[k])
+                - inverse_dt * float(q[k] - self._previous_momentum[k])
+                - float(sensor_force_in_world_n[k])
+            )
+        r[2] += m * self.gravity_m_s2
+        np.copyto(self._previous_rate_m_s, rate)
+        np.copyto(self._previous_momentum, q)
+        self._filter(dt_s)
+        self.elapsed_s += dt_s
+        self._learn_bias(dt_s)
+        f_hat, out = self.raw_force_in_world_n, self.force_in_world_n
+        out[0] = float(f_hat[0]) - float(self.bias_xy_n[0])
+        out[1] = float(f_hat[1]) - float(self.bias_xy_n[1])
+        out[2] = float(f_hat[2])
+        self.horizontal_n = math.hypot(float(out[0]), float(out[1]))
+
+    def _filter(self, dt_s: float) -> None:
+        """``f_hat += K dt (median of the last three r - f_hat)``."""
+        history, r, f_hat = self._residuals, self.residual_n, self.raw_force_in_world_n
+        history[2] = history[1]
+        history[1] = history[0]
+        history[0] = r
+        gain = min(self.config.gain_per_s * dt_s, 1.0)
+        median = self.config.median_of_three
+        for k in (0, 1, 2):
+            value = (
+                median_of_three(float(history[0, k]), float(history[1, k]), float(history[2, k]))
+                if median
+                else float(r[k])
+            )
+            f_hat[k] += gain * (value - float(f_hat[k]))
+
+    def _learn_bias(self, dt_s: float) -> None:
+        """Running mean over the first ``bias_initial_s``, then the slow filter (paused while
+        the compensated force is large)."""
+        tau = self.config.bias_time_constant_s
+        if tau is None:
+            return
+        f_hat, bias = self.raw_force_in_world_n, self.bias_xy_n
+        dx, dy = float(f_hat[0]) - float(bias[0]), float(f_hat[1]) - float(bias[1])
+        self._cycles += 1
+        if self.elapsed_s <= self.config.bias_initial_s:
+            weight = 1.0 / self._cycles
+        elif math.hypot(dx, dy) < self.config.bias_freeze_force_n:
+            weight = min(dt_s / tau, 1.0)
+        else:
+            return
+        bias[0] += weight * dx
+        bias[1] += weight * dy
