@@ -55,7 +55,10 @@ BOTH_FEET = 2
 class WalkingController:
     """Walking on the planner's footholds and timing (see the module docstring)."""
 
-    def __init__(self, planner: WalkingPlanner, model: RobotModel | None = None) -> None:
+    def __init__(self, planner: WalkingPlanner, model: RobotModel | None = None,
+                 attitude: object | None = None) -> None:
+        """``attitude``: the source of the pelvis attitude and rate (see
+        :class:`~firmware_py.walking.measured.MeasuredState`; None: the raw IMU)."""
         self.planner = planner
         self.config = c = planner.config
         self.model = model if model is not None else RobotModel()
@@ -65,7 +68,7 @@ class WalkingController:
         self.leg_ik = [LegIk(LegGeometry.from_leg(legs[s])) for s in SIDES]
         self.leg_index = [np.array([d.joint_names.index(n) for n in legs[s].joints])
                           for s in SIDES]
-        self.measured = MeasuredState()
+        self.measured = MeasuredState(attitude)
         self.kinematics = MeasuredKinematics(self.model)
         self.feet = FeetTargets(c.swing, c.gait.cop_half_extent_m)
         self.com = ComIntegrator(c.com, c.omega, c.lip.mass_kg)

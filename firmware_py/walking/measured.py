@@ -4,6 +4,12 @@ The pelvis attitude is the IMU's (its frame is aligned with the pelvis, robot de
 ``[frames.imu]``); its angular velocity is the gyro's, turned into world axes; the pelvis
 linear velocity, needed only for the small velocity-product terms of the inverse dynamics, is
 taken as the CoM velocity estimate. Contact is an ankle F/T normal force above a threshold.
+
+Given an ``attitude`` source (any object with ``pelvis_quaternion_wxyz`` and
+``pelvis_angular_velocity_rad_s`` in pelvis axes, e.g. the
+:class:`~firmware_py.estimation.StateEstimator`, updated before the controller each cycle),
+the pelvis attitude and rate are that filtered estimate instead of the raw IMU sample (whose
+white noise and bias would otherwise enter the feedback directly).
 """
 
 from __future__ import annotations
@@ -17,7 +23,8 @@ from firmware_py.walking.kinematics import rotation_from_quaternion_xyzw
 class MeasuredState:
     """Preallocated views of one cycle's measurements (refreshed by :meth:`update`)."""
 
-    def __init__(self) -> None:
+    def __init__(self, attitude: object | None = None) -> None:
+        self.attitude = attitude
         self.quaternion_xyzw = np.array([0.0, 0.0, 0.0, 1.0])
         self.rotation_pelvis_to_world = np.eye(3)
         self.angular_velocity_in_world_rad_s = np.zeros(3)
@@ -28,7 +35,13 @@ class MeasuredState:
 
     def update(self, state: RobotState, contact_force_n: float) -> None:
         """Read the cycle's IMU, F/T and CoP estimates and the clock."""
-        w, x, y, z = state.sensors.imu.quaternion_wxyz
+        source = self.attitude
+        if source is not None:
+            w, x, y, z = source.pelvis_quaternion_wxyz
+            gyro = source.pelvis_angular_velocity_rad_s
+        else:
+            w, x, y, z = state.sensors.imu.quaternion_wxyz
+            gyro = state.sensors.imu.gyro_rad_s
         norm = float(np.sqrt(w * w + x * x + y * y + z * z))
         if norm < 1e-9:
             w, x, y, z, norm = 1.0, 0.0, 0.0, 0.0, 1.0
@@ -36,7 +49,7 @@ class MeasuredState:
         q = self.quaternion_xyzw
         q[0], q[1], q[2], q[3] = x, y, z, w
         r = rotation_from_quaternion_xyzw(x, y, z, w, self.rotation_pelvis_to_world)
-        np.matmul(r, state.sensors.imu.gyro_rad_s, out=self.angular_velocity_in_world_rad_s)
+        np.matmul(r, gyro, out=self.angular_velocity_in_world_rad_s)
         estimate = state.estimate
         self.cop_feet_in_world_m[0] = estimate.cop_right_in_world_m
         self.cop_feet_in_world_m[1] = estimate.cop_left_in_world_m

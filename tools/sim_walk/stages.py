@@ -136,7 +136,7 @@ class WalkingStageFactory:
         switch = WalkSwitch()
         estimator = StateEstimator(model, description, estimator_config(self.support_height_m))
         planner = WalkingPlanner(self.walking)
-        controller = WalkingController(planner, model)
+        controller = WalkingController(planner, model, attitude=estimator)
         standing = StandingController(self.walking, model)
         gated = GatedController(switch, controller, standing, self.capacity)
         gated_planner = GatedPlanner(switch, planner, self.capacity)
