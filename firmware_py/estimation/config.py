@@ -195,6 +195,9 @@ class PushConfig:
       for ``external_force_confirm_cycles`` cycles in a row. On the walking robot it is the
       criterion that works: walking alone moves the DCM off its one-cycle LIP prediction by up
       to 7 mm, where a 100 N push adds 2.9 mm, while the force estimate stays within ~10 N.
+    - ``external_force_contact_holdoff_s``: the force's cycles count only this long [s] after
+      a foot touched down or lifted off (impacts between the samples: the sampled F/T forces
+      and IMU acceleration disagree for a few cycles); 0: always.
     - ``rearm_fraction``: after a detection every criterion must fall below this fraction of
       its threshold before the next push can be detected (one count per excursion).
     - ``refractory_s``: and at least this long after the last detection [s].
@@ -207,12 +210,15 @@ class PushConfig:
     external_force_enabled: bool = True
     external_force_threshold_n: float = 35.0
     external_force_confirm_cycles: int = 4
+    external_force_contact_holdoff_s: float = 0.02
     rearm_fraction: float = 0.5
     refractory_s: float = 0.3
     warmup_s: float = 0.5
 
     def __post_init__(self) -> None:
-        _require_positive(self, allow_zero=("refractory_s", "warmup_s"))
+        _require_positive(
+            self, allow_zero=("refractory_s", "warmup_s", "external_force_contact_holdoff_s")
+        )
         if self.rearm_fraction >= 1.0:
             raise EstimatorConfigError(
                 f"PushConfig.rearm_fraction: must be in (0, 1), got {self.rearm_fraction}"

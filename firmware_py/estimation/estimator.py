@@ -195,7 +195,12 @@ class StateEstimator:
             e.com_position_in_world_m, com.acceleration_m_s2, e.cop_measured_in_world_m,
             self.omega_per_s,
         )  # fmt: skip
-        self.push.update(error, rate, state.time_ns, dt_s, e, self.external_force.horizontal_n)
+        contacts = self.contacts
+        self.push.update(
+            error, rate, state.time_ns, dt_s, e, self.external_force.horizontal_n,
+            contacts.touched_down[LEFT] or contacts.touched_down[RIGHT]
+            or contacts.lifted_off[LEFT] or contacts.lifted_off[RIGHT],
+        )  # fmt: skip
 
     def _sensor_forces_in_world(self, left: ForceTorqueState, right: ForceTorqueState) -> None:
         """Both F/T forces in world axes (each turned with its foot's estimated orientation),

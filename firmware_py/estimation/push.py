@@ -15,7 +15,10 @@ Three criteria, each against its own threshold:
 A push is detected when the error exceeds its threshold, or the rate has exceeded its own for
 ``rate_confirm_cycles`` cycles in a row (a foot slapping down makes the measured CoP and the
 IMU spike for a single cycle; a push lasts), or the force its own for
-``external_force_confirm_cycles`` in a row, the detector is armed, the warm-up is over and the
+``external_force_confirm_cycles`` in a row (counted only ``external_force_contact_holdoff_s``
+after a foot touched down or lifted off: a bouncing landing puts impacts between the samples,
+and the sampled F/T forces and IMU acceleration then disagree by up to 200 N for a few
+cycles), the detector is armed, the warm-up is over and the
 refractory time since the last detection has passed.
 A detection disarms it until every ratio falls below ``rearm_fraction``: one count per
 excursion, however long the DCM stays away. The force criterion is re-armed on its own as well,
@@ -72,7 +75,9 @@ class PushDetector:
     ``armed`` (every criterion) and ``force_armed`` (the force's alone) are the arming states;
     ``dcm_error_m``, ``dcm_rate_m_s`` and ``external_force_n`` keep the last criteria (for
     telemetry and tests), ``rate_streak`` and ``force_streak`` the cycles in a row the rate and
-    the force have been above their thresholds, ``excursion_impulse_n_s`` the force's impulse
+    the force have been above their thresholds (the force's outside the contact hold-off),
+    ``since_contact_event_s`` the time since a foot touched down or lifted off,
+    ``excursion_impulse_n_s`` the force's impulse
     [N s] since it rose above the re-arm level. ``dcm_per_impulse_m_per_n_s`` is
     ``1 / (m omega)`` [m / (N s)]; 0 (the default) sizes every push by its DCM error alone.
     """
@@ -93,6 +98,7 @@ class PushDetector:
         self.external_force_n = 0.0
         self.rate_streak = 0
         self.force_streak = 0
+        self.since_contact_event_s = math.inf
         self.excursion_impulse_n_s = 0.0
         self._sizing = False  # the last detection's force excursion is still going on
 
@@ -104,9 +110,11 @@ class PushDetector:
         dt_s: float,
         estimate: EstimateState,
         external_force_n: float = 0.0,
+        contact_event: bool = False,
     ) -> bool:
         """One cycle of ``dt_s`` [s] with this cycle's criteria (``external_force_n``: the
-        horizontal external force [N], ignored unless enabled); True on a detected push.
+        horizontal external force [N], ignored unless enabled; ``contact_event``: a foot touched
+        down or lifted off this cycle); True on a detected push.
 
         On a detection: ``estimate.replan_requested = True``, ``push_count`` + 1,
         ``push_last_size_m`` = the push's DCM size [m] (module docstring),
@@ -125,7 +133,9 @@ class PushDetector:
         )
         # Comparisons written so that a NaN criterion never detects and never re-arms.
         self.rate_streak = self.rate_streak + 1 if rate_ratio > 1.0 else 0
-        self.force_streak = self.force_streak + 1 if force_ratio > 1.0 else 0
+        self.since_contact_event_s = 0.0 if contact_event else self.since_contact_event_s + dt_s
+        settled = self.since_contact_event_s >= c.external_force_contact_holdoff_s
+        self.force_streak = self.force_streak + 1 if force_ratio > 1.0 and settled else 0
         self._follow_excursion(force_ratio, external_force_n, dt_s, estimate)
         if (
             not self.armed

@@ -106,3 +106,25 @@ def test_disabled_or_nan_the_force_never_detects() -> None:
     detector, estimate = fresh()
     assert run(detector, estimate, WARMUP + [math.nan] * 100) == []
     assert estimate.push_count == 0 and not estimate.replan_requested
+
+
+def test_the_force_counts_only_after_the_contact_hold_off() -> None:
+    """A touchdown or lift-off (``contact_event``) holds the force's count at zero for
+    20 ms: a landing's 4-cycle disagreement is no push, a push is detected 4 cycles after the
+    hold-off (or after its own start, whichever is later)."""
+    detector, estimate = fresh()
+    n = len(WARMUP)
+    forces = WARMUP + [0.0] * 10 + [150.0] * 5 + [0.0] * 100 + [60.0] * 20 + [0.0] * 10
+    events = [False] * len(forces)
+    events[n + 10] = True  # the landing's first cycle
+    events[n + 115 + 2] = True  # a touchdown during the push
+    hits = []
+    for k, (force, event) in enumerate(zip(forces, events, strict=True)):
+        if detector.update(0.0, 0.0, k * 5_000_000, DT, estimate, force, event):
+            hits.append(k)
+    # The hold-off: 4 cycles after the event (20 ms), then 4 more to confirm.
+    assert hits == [n + 117 + 4 + 3]
+    detector, estimate = fresh(PushConfig(external_force_contact_holdoff_s=0.0))
+    hits = [k for k, (force, event) in enumerate(zip(forces, events, strict=True))
+            if detector.update(0.0, 0.0, k * 5_000_000, DT, estimate, force, event)]  # fmt: skip
+    assert hits == [n + 13, n + 118]
