@@ -17,8 +17,9 @@ IMU's acceleration and the F/T forces are turned into world axes with the same a
 estimate, so a tilt error ``delta`` leaks the weight ``m g delta`` into both and cancels from
 the residual ``m_above a_com - F - m_above g``; the filter's velocity is held to the kinematic
 CoM and does not carry the leak, so a balance on it reads the whole ``m g delta`` (the
-attitude drifts by degrees while walking: 8 N per degree). On the walking whole robot that
-balance also keeps 20-30 N of walking in it, this one 5-15 N.
+attitude drifts by degrees while walking: 8 N per degree). Walking 8 steps in the development
+harness with noisy sensors, a balance on the filter's velocity read 20-50 N without a push (90th
+percentile), this one 7 N (18 N at the 99th).
 
 The observer, per cycle of ``dt``:
 
@@ -33,11 +34,12 @@ of three (optional) takes out single-cycle outliers: an impact between two sampl
 lasts; it delays a step by one cycle. ``K dt`` is cut to 1 (the plain residual).
 
 The horizontal estimate keeps a slowly varying offset: the F/T sensors' turn-on biases (2 N per
-axis each) and what is left of the tilt leak. It is learned: the running mean over the first
-``bias_initial_s``, then a first-order filter of time constant ``bias_time_constant_s`` that
-pauses while the compensated force is above ``bias_freeze_force_n`` (a push is not learned). A
-steady external force (a lean against a wall) is eventually taken for an offset too, which is
-what push detection wants. Allocation-free after construction.
+axis each) and the accelerometer's (the attitude filter takes its bias for a tilt: 2 N). It is
+learned: the running mean over the first ``bias_initial_s``, then a first-order filter of time
+constant ``bias_time_constant_s`` that pauses while the compensated force is above
+``bias_freeze_force_n`` (a push is not learned). A steady external force (a lean against a
+wall) is eventually taken for an offset too, which is what push detection wants.
+Allocation-free after construction.
 """
 
 from __future__ import annotations
@@ -102,25 +104,29 @@ class BelowSensorMomentum:
             if mass > 0.0:
                 self.com_in_sensor_m[i] /= mass
         self.total_kg = float(self.masses_kg.sum())
+        self._masses = (float(self.masses_kg[0]), float(self.masses_kg[1]))
         self.momentum_kg_m_s = np.zeros(3)
         self._offset_m = np.zeros(3)
 
     def update(self, com_velocity_relative_m_s: np.ndarray) -> np.ndarray:
         """``q`` into ``momentum_kg_m_s`` from ``c_dot`` with the base origin held [m/s]."""
-        model, data = self.model.model, self.model.data
-        out, r = self.momentum_kg_m_s, self._offset_m
+        model, data, offset = self.model.model, self.model.data, self._offset_m
         total = self.total_kg
-        out[0] = -total * float(com_velocity_relative_m_s[0])
-        out[1] = -total * float(com_velocity_relative_m_s[1])
-        out[2] = -total * float(com_velocity_relative_m_s[2])
+        cx, cy, cz = com_velocity_relative_m_s.tolist()  # plain floats: cheaper arithmetic
+        qx, qy, qz = -total * cx, -total * cy, -total * cz
         for i in (0, 1):
             frame = self._ft_ids[i]
             motion = pin.getFrameVelocity(model, data, frame, LOCAL_WORLD_ALIGNED)
-            np.matmul(data.oMf[frame].rotation, self.com_in_sensor_m[i], out=r)
-            w, v, m = motion.angular, motion.linear, float(self.masses_kg[i])
-            out[0] += m * float(v[0] + w[1] * r[2] - w[2] * r[1])
-            out[1] += m * float(v[1] + w[2] * r[0] - w[0] * r[2])
-            out[2] += m * float(v[2] + w[0] * r[1] - w[1] * r[0])
+            np.matmul(data.oMf[frame].rotation, self.com_in_sensor_m[i], out=offset)
+            rx, ry, rz = offset.tolist()
+            wx, wy, wz = motion.angular.tolist()
+            vx, vy, vz = motion.linear.tolist()
+            m = self._masses[i]
+            qx += m * (vx + wy * rz - wz * ry)
+            qy += m * (vy + wz * rx - wx * rz)
+            qz += m * (vz + wx * ry - wy * rx)
+        out = self.momentum_kg_m_s
+        out[0], out[1], out[2] = qx, qy, qz
         return out
 
 
@@ -182,17 +188,16 @@ class ExternalForceObserver:
             self.started = True
             return
         a, r, m = self.com_acceleration_m_s2, self.residual_n, self.mass_above_sensors_kg
-        inverse_dt = 1.0 / dt_s
-        for k in (0, 1, 2):
-            a[k] = float(imu_acceleration_in_world_m_s2[k]) + inverse_dt * float(
-                rate[k] - self._previous_rate_m_s[k]
-            )
-            r[k] = (
-                m * float(a[k])
-                - inverse_dt * float(q[k] - self._previous_momentum[k])
-                - float(sensor_force_in_world_n[k])
-            )
-        r[2] += m * self.gravity_m_s2
+        # a = a_imu + d/dt (rate of c - p_imu);  r = m_above (a - g) - dq/dt - F
+        np.subtract(rate, self._previous_rate_m_s, out=a)
+        a /= dt_s
+        a += imu_acceleration_in_world_m_s2
+        np.subtract(q, self._previous_momentum, out=r)
+        r /= -dt_s
+        r -= sensor_force_in_world_n
+        r[0] += m * float(a[0])
+        r[1] += m * float(a[1])
+        r[2] += m * (float(a[2]) + self.gravity_m_s2)
         np.copyto(self._previous_rate_m_s, rate)
         np.copyto(self._previous_momentum, q)
         self._filter(dt_s)
@@ -206,18 +211,15 @@ class ExternalForceObserver:
 
     def _filter(self, dt_s: float) -> None:
         """``f_hat += K dt (median of the last three r - f_hat)``."""
-        history, r, f_hat = self._residuals, self.residual_n, self.raw_force_in_world_n
+        history, f_hat = self._residuals, self.raw_force_in_world_n
         history[2] = history[1]
         history[1] = history[0]
-        history[0] = r
+        history[0] = self.residual_n
         gain = min(self.config.gain_per_s * dt_s, 1.0)
+        new, one, two = history.tolist()  # rows: this cycle's r, the last, the one before
         median = self.config.median_of_three
         for k in (0, 1, 2):
-            value = (
-                median_of_three(float(history[0, k]), float(history[1, k]), float(history[2, k]))
-                if median
-                else float(r[k])
-            )
+            value = median_of_three(new[k], one[k], two[k]) if median else new[k]
             f_hat[k] += gain * (value - float(f_hat[k]))
 
     def _learn_bias(self, dt_s: float) -> None:
