@@ -52,6 +52,7 @@ class Outcome:
 
 
 _DONE = Outcome(OK)
+_ALERT = Outcome(ALERT)
 
 
 def gear_ratio_of(model: Model) -> float:
@@ -236,10 +237,12 @@ class Device:
         """:meth:`read`, then its status packet from ``reply_id`` as :meth:`Chain.send`
         builds it without faults; ``None`` when Status Return Level 0 keeps it silent."""
         self.motor.refresh()
-        error, data = self.memory.read(address, length)
-        if self.status_return_level < 1:
+        memory = self.memory
+        error, data = memory.read(address, length)
+        mem, srl_at = memory.data, self._srl_at
+        if (mem[srl_at] if srl_at is not None else self.status_return_level) < 1:
             return None
-        if self.memory.data[self._at[0]]:
+        if mem[self._at[0]]:
             error |= ALERT
         return status_bytes(reply_id, error, data)
 
@@ -289,11 +292,12 @@ class Device:
         if value == 1 and slot.name == "torque_enable" and mem[hes_at] & mem[shutdown_at]:
             return self.status(ErrorNumber.RESULT_FAIL)
         before = memory.version
-        memory.store(slot, value)
+        slot.pack(mem, slot.address, value)  # stored, a new memory version
+        memory.version = before + 1
         self.motor.note_write(slot.name, before, value)
         if slot.name in self._loop_resets:
             self.motor.reset_loops()
-        return self.status()
+        return _ALERT if mem[hes_at] else _DONE
 
     def reg_write(self, address: int, data: bytes) -> Outcome:
         """Reg Write (0x04): checked now, stored for the next Action."""

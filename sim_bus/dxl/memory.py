@@ -252,23 +252,17 @@ class ControlMemory:
         if slot.goal_position and not position_limited:
             return OK, value
         low, high = slot.low, slot.high
-        if slot.limit_low is not None:
-            low = self._slot_bound(slot, slot.limit_low, value)
-        if slot.limit_high is not None:
-            high = self._slot_bound(slot, slot.limit_high, value)
+        limit = slot.limit_low  # (name, negated, unpack_from, address) of the bounding item
+        if limit is not None:
+            bound = value if limit[0] == slot.name else limit[2](self.data, limit[3])[0]
+            low = -bound if limit[1] else bound
+        limit = slot.limit_high
+        if limit is not None:
+            bound = value if limit[0] == slot.name else limit[2](self.data, limit[3])[0]
+            high = -bound if limit[1] else bound
         if not low <= value <= high:
             return ErrorNumber.DATA_LIMIT, 0
         return OK, value
-
-    def _slot_bound(self, slot: Slot, limit: tuple, value: int) -> int:
-        name, negated, unpack, address = limit
-        bound = value if name == slot.name else unpack(self.data, address)[0]
-        return -bound if negated else bound
-
-    def store(self, slot: Slot, value: int) -> None:
-        """Store a value checked by :meth:`check_item_write`."""
-        slot.pack(self.data, slot.address, value)
-        self.version += 1
 
     def _bound(self, ref: str | None, pending: dict[str, int], default: int) -> int:
         """Value of a limit reference like ``"-torque_limit"`` (pending writes count)."""

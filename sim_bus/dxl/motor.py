@@ -254,7 +254,9 @@ class MotorModel:
             return  # already behind: everything is re-read at the next use
         load = self._loader.get(name)
         if load is not None:
-            self.thermal.release()  # the held steps ran with the old parameters
+            thermal = self.thermal
+            if thermal.held_dt_s or thermal.held_steps:
+                thermal.release()  # the held steps ran with the old parameters
             if value is not None and name == self.goal_current_name:
                 self._set_goal_current(value)  # what _load_current reads back
             else:
