@@ -3,10 +3,12 @@
 * :mod:`~sim_bus.dxl.device` — :class:`Device`: one motor (control table memory with the
   device's rules, instruction semantics, hardware errors), built from ``protocol.tables`` data;
 * :mod:`~sim_bus.dxl.motor`, :mod:`~sim_bus.dxl.profile` — its current/velocity/position loops,
-  thermal and electrical model; :mod:`~sim_bus.dxl.joint_model` — :class:`JointModel`, the
-  stand-alone joint it drives until a physics plant joint is attached;
+  :mod:`~sim_bus.dxl.parameters` their parameters from the table, :mod:`~sim_bus.dxl.thermal`
+  the thermal and electrical model; :mod:`~sim_bus.dxl.joint_model` — :class:`JointModel`,
+  the stand-alone joint it drives until a physics plant joint is attached;
 * :mod:`~sim_bus.dxl.chain`, :mod:`~sim_bus.dxl.reads` — :class:`Chain`: several motors on one
   bus, broadcast rules, ordered group reads, wire-time records (:mod:`~sim_bus.dxl.wire`);
+  :mod:`~sim_bus.dxl.fastpath` its hot-path parser, decoder and reply builder;
 * :mod:`~sim_bus.dxl.faults` — :class:`FaultInjector`: seeded, scriptable faults per motor;
 * :mod:`~sim_bus.dxl.transport` — :class:`InProcessTransport`, the lockstep wire;
 * :mod:`~sim_bus.dxl.server` — :class:`BusServer`: chains on ptys or 127.0.0.1 TCP sockets

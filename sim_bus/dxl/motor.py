@@ -17,11 +17,12 @@ joint is integrated if the motor owns it, and the thermal model advances.
 Torque off: no current (the joint coasts). :meth:`MotorModel.refresh` writes the present
 registers: encoder ticks quantised at the model's resolution (plus Homing Offset), velocity in
 the model's LSB, current with seeded Gaussian noise, input voltage, temperature, Moving.
+The parameters come from the table (:mod:`sim_bus.dxl.parameters`), the electrical and thermal
+state is :mod:`sim_bus.dxl.thermal`'s (with its held steps at a constant current).
 """
 
 from __future__ import annotations
 
-import math
 import struct
 from collections.abc import Callable
 
@@ -32,6 +33,7 @@ from protocol.errors import ProtocolError
 from sim_bus.dxl.config import DeviceConfig
 from sim_bus.dxl.errors import DxlSimError
 from sim_bus.dxl.memory import ControlMemory
+from sim_bus.dxl.parameters import MotorParameters
 from sim_bus.dxl.profile import profile_step
 from sim_bus.dxl.thermal import Thermal
 from sim_bus.joint import Joint
@@ -42,14 +44,13 @@ PRESENT_BASE += ("present_input_voltage", "present_temperature", "moving")
 #: The address order of PRESENT_BASE that one struct packs at once (PRO-R).
 BLOCK_ORDER = ("moving", "present_position", "present_velocity", "present_current")
 BLOCK_ORDER += ("present_input_voltage", "present_temperature")
-_INF = math.inf
 
 
 def _clamp(value: float, limit: float) -> float:
     return -limit if value < -limit else (limit if value > limit else value)
 
 
-class MotorModel:
+class MotorModel(MotorParameters):
     """Control loops, electrical and thermal state of one motor (see the module docstring)."""
 
     __slots__ = (
@@ -215,116 +216,6 @@ class MotorModel:
         self.profiling = False
         self.int_velocity = 0.0
         self.int_position = 0.0
-
-    # --- parameters from the table, re-read only after a write ------------------------
-    def _loaders(self) -> dict[str, Callable[[], None]]:
-        """Item name -> the loader of the parameters that depend on it (see note_write)."""
-        groups: list[tuple[Callable[[], None], tuple[str, ...]]] = [
-            (self._load_mode, ("operating_mode", "torque_enable")),
-            (self._load_current, (self.limit_name, self.goal_current_name)),
-            (self._load_velocity, ("velocity_limit", "goal_velocity", "goal_acceleration")),
-            (self._load_position, ("homing_offset", "goal_position")),
-            (self._load_gains, ("velocity_p_gain", "velocity_i_gain", "position_p_gain")),
-            (self._load_limits, ("temperature_limit", "min_voltage_limit", "max_voltage_limit")),
-        ]
-        if not self.pro_r:
-            groups += [
-                (self._load_velocity, ("profile_velocity", "profile_acceleration")),
-                (self._load_gains, ("position_i_gain", "position_d_gain")),
-                (self._load_pwm, ("pwm_limit", "goal_pwm")),
-            ]
-        groups.append((self._load_limits, ("moving_threshold",)))
-        return {name: load for load, names in groups for name in names}
-
-    def _load(self) -> None:
-        """Every parameter from the table."""
-        self._load_mode()
-        self._load_current()
-        self._load_velocity()
-        self._load_position()
-        self._load_gains()
-        self._load_pwm()
-        self._load_limits()
-
-    def note_write(self, name: str, before: int, value: int | None = None) -> None:
-        """Item ``name`` was just stored (raw ``value``, if given), the memory version moving
-        on from ``before``: if the parameters were up to date, re-read only those that depend
-        on it."""
-        if self.version != before:
-            return  # already behind: everything is re-read at the next use
-        load = self._loader.get(name)
-        if load is not None:
-            thermal = self.thermal
-            if thermal.held_dt_s or thermal.held_steps:
-                thermal.release()  # the held steps ran with the old parameters
-            if value is not None and name == self.goal_current_name:
-                self._set_goal_current(value)  # what _load_current reads back
-            else:
-                load()
-        self.version = self.mem.version
-
-    def _load_mode(self) -> None:
-        get = self.mem.get
-        self.mode = get("operating_mode")
-        self.torque_on = get("torque_enable") == 1
-
-    def _load_current(self) -> None:
-        get = self.mem.get
-        self.i_limit = get(self.limit_name) * self.i_scale
-        self._set_goal_current(get(self.goal_current_name))
-
-    def _set_goal_current(self, raw: int) -> None:
-        self.goal_i = raw * self.i_scale
-        if self.pro_r:
-            self.i_cap = min(abs(self.goal_i), self.i_limit) if self.goal_i else self.i_limit
-        else:
-            self.i_cap = self.i_limit
-
-    def _load_velocity(self) -> None:
-        get = self.mem.get
-        self.v_limit = get("velocity_limit") * self.v_scale
-        self.goal_w = get("goal_velocity") * self.v_scale
-        if self.pro_r:
-            accel = get("goal_acceleration") * self.a_scale
-            on = accel > 0.0 and self.goal_w != 0.0
-            self.prof_v, self.prof_a = (abs(self.goal_w), accel) if on else (_INF, _INF)
-            self.v_cap = abs(self.goal_w) or self.v_limit
-        else:
-            self.prof_v = get("profile_velocity") * self.v_scale or _INF
-            self.prof_a = get("profile_acceleration") * self.a_scale or _INF
-            self.v_cap = self.v_limit
-
-    def _load_position(self) -> None:
-        get = self.mem.get
-        self.homing = get("homing_offset")
-        self.goal_rad = (
-            get("goal_position") - self.homing + self.turn_offset_ticks
-        ) * self.tick_rad
-
-    def _load_gains(self) -> None:
-        get, cfg = self.mem.get, self.scaling
-        self.kvp = get("velocity_p_gain") * cfg.velocity_p
-        self.kvi = get("velocity_i_gain") * cfg.velocity_i
-        self.kpp = get("position_p_gain") * cfg.position_p
-        if self.pro_r:
-            self.kpi = self.kpd = 0.0
-        else:
-            self.kpi = get("position_i_gain") * cfg.position_i
-            self.kpd = get("position_d_gain") * cfg.position_d
-
-    def _load_pwm(self) -> None:
-        if self.pro_r:
-            self.pwm = self.pwm_limit = 0.0
-            return
-        get = self.mem.get
-        self.pwm_limit = get("pwm_limit")
-        self.pwm = get("goal_pwm") / self.pwm_limit if self.pwm_limit else 0.0
-
-    def _load_limits(self) -> None:
-        get = self.mem.get
-        self.temp_limit = get("temperature_limit")
-        self.volt_range = (get("min_voltage_limit") * 0.1, get("max_voltage_limit") * 0.1)
-        self.moving_threshold = get("moving_threshold")
 
     # --- one control step ------------------------------------------------------------
     def step(self, dt_s: float) -> int:
