@@ -78,6 +78,9 @@ class SwingConfig:
         measured_pelvis_phase: the swing leg's IK moves from the reference pelvis pose to the
             measured one over this first part of the swing path [-], so the sole lands on its
             brick whatever the trunk's tilt, without a jump at lift-off.
+        measured_pelvis: False: the swing leg's IK uses the upright reference pelvis all the
+            way (the leg posture in the joint space, insensitive to a biased attitude
+            estimate; the whole-stack walk, whose pelvis attitude is the estimator's).
         junction_fraction: where in the remaining time the two cubic pieces of the time law
             meet [-]: short first piece that blends the acceleration, then the long one.
     """
@@ -87,6 +90,7 @@ class SwingConfig:
     press_speed_m_s: float = 0.2
     junction_fraction: float = 0.1
     measured_pelvis_phase: float = 0.4
+    measured_pelvis: bool = True
 
 
 @dataclass(frozen=True, slots=True)

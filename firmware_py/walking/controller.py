@@ -175,7 +175,9 @@ class WalkingController:
         ref = self.position_ref_rad
         for side in (0, 1):
             if side == swinging:
-                u = min(self.feet.swing_phase / self.config.swing.measured_pelvis_phase, 1.0)
+                swing = self.config.swing
+                u = min(self.feet.swing_phase / swing.measured_pelvis_phase, 1.0)
+                u = u if swing.measured_pelvis else 0.0
                 blend_pelvis_pose(u * u * (3.0 - 2.0 * u), self.pelvis_position_m,
                                   self.pelvis_measured_m, self.measured.quaternion_xyzw,
                                   self._pelvis_swing_m, self._rotation_swing)

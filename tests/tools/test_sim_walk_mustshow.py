@@ -24,8 +24,10 @@ from tools.sim_walk.run import run_sim_walk
 
 NOT_YET = pytest.mark.xfail(
     strict=True,
-    reason="the whole stack falls within the first steps (estimator drift at touchdowns, raw "
-    "IMU orientation noise in the controller); see tools/sim_walk and the integration report",
+    reason="the whole stack falls after 1-4 steps (seeds 0-4, both timings): a stance or swing "
+    "knee stretched to the IK's clamp trips JOINT_LIMIT (knee < 0 rad) late in single "
+    "support, with the estimated CoM 1-2 cm behind the truth (it steps back a few mm in "
+    "each double support); see tools/sim_walk",
 )
 LANDING_TOLERANCE_M = 0.02
 

@@ -26,6 +26,7 @@ the driven links, as the PyBullet plant has it).
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from dataclasses import dataclass
 
@@ -126,7 +127,10 @@ class WalkingStageFactory:
     """A :data:`~firmware_py.app.StageFactory` for the walk; ``built`` after the app called it."""
 
     def __init__(self, walking: WalkingConfig, support_height_m: float, capacity: int) -> None:
-        self.walking = walking
+        # The swing leg's IK from the upright reference pelvis (not the estimator's attitude,
+        # whose few tenths of a degree of bias would tilt every landing).
+        self.walking = dataclasses.replace(
+            walking, swing=dataclasses.replace(walking.swing, measured_pelvis=False))
         self.support_height_m = support_height_m
         self.capacity = capacity
         self.built: WalkingStages | None = None
