@@ -8,13 +8,14 @@ Read only the first responder's delay counts by default (the claim in dynamixel.
 
 :class:`Transaction` is the record the chain keeps of every instruction it executed, with
 each reply's start and end on the simulated wire (seconds from the first instruction byte).
+Both records are named tuples (immutable; a few are made every bus cycle).
 The pure helpers reproduce the reference figures of dynamixel.md 4.2 (e.g. Sync Write of a
 2-byte goal to 20 IDs: 74 B; Sync Read L=12 of 20 IDs: 34 + 460 B; together 5.68 ms at 1 Mbps).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 BITS_PER_BYTE = 10
 #: Bytes of an instruction packet besides its parameters (header 4, ID, LEN 2, INST, CRC 2).
@@ -49,8 +50,7 @@ def sync_read_sizes(motors: int, length: int, *, fast: bool = False) -> tuple[in
     return request, motors * (STATUS_OVERHEAD + length)
 
 
-@dataclass(frozen=True, slots=True)
-class Reply:
+class Reply(NamedTuple):
     """One reply on the wire: who sent it, its bytes, start/end [s] from the request start."""
 
     dxl_id: int
@@ -59,8 +59,7 @@ class Reply:
     end_s: float
 
 
-@dataclass(frozen=True, slots=True)
-class Transaction:
+class Transaction(NamedTuple):
     """One executed instruction: ``instruction`` code, the packet's ``dxl_id``, the size of
     the request, the replies in wire order, and ``duration_s`` [s] from the first request byte
     to the last reply byte (the request alone when nobody answers)."""
