@@ -206,7 +206,6 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
             server.send_signal(signal.SIGTERM)
             server.communicate(timeout=DEADLINE_S)
     print(err)
-    assert runner.returncode == 0, err
     summary = json.loads(out)
     assert "deadline misses" in err and "request to replies p50" in err  # the printed summary
     if "STAND@" not in summary["safety_transitions"] and summary["deadline_miss_percent"] > 0.1:
@@ -217,6 +216,7 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
             f"start-up never passed CHECK: {summary['deadline_miss_percent']:.1f} % deadline "
             "misses here against the served robot (the runtime refused to enable torque)"
         )
+    assert runner.returncode == 0, err
     assert "STAND@" in summary["safety_transitions"] and summary["final_state"] == "OFF"
     assert not summary["fault"], summary["fault"]
     schema = TelemetrySchema()
