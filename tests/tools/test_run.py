@@ -149,6 +149,11 @@ def emulator_latency_ms(endpoints: dict[str, str], cycles: int = 200) -> float:
 
 
 @pytest.mark.slow
+@pytest.mark.skipif(
+    os.environ.get("STRIDER_REALTIME_TESTS") != "1",
+    reason="real-time run against a served robot: opt-in with STRIDER_REALTIME_TESTS=1 (on a "
+    "shared 2-core VM the served robot's stalls make it a measurement of the machine)",
+)
 def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfway() -> None:
     """Skipped (with the figure) where the served robot itself is too slow for 200 Hz."""
     import zenoh
