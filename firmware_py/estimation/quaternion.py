@@ -12,9 +12,9 @@ import math
 import numpy as np
 
 
-def rotation_from_quaternion_wxyz(q: np.ndarray, out: np.ndarray) -> np.ndarray:
-    """3x3 rotation matrix of the unit quaternion ``q`` (w, x, y, z), written into ``out``."""
-    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+def rotation_from_quaternion(w: float, x: float, y: float, z: float,
+                             out: np.ndarray) -> np.ndarray:
+    """3x3 rotation matrix of the unit quaternion ``w + x i + y j + z k`` into ``out``."""
     out[0, 0] = 1.0 - 2.0 * (y * y + z * z)
     out[0, 1] = 2.0 * (x * y - z * w)
     out[0, 2] = 2.0 * (x * z + y * w)
@@ -25,6 +25,11 @@ def rotation_from_quaternion_wxyz(q: np.ndarray, out: np.ndarray) -> np.ndarray:
     out[2, 1] = 2.0 * (y * z + x * w)
     out[2, 2] = 1.0 - 2.0 * (x * x + y * y)
     return out
+
+
+def rotation_from_quaternion_wxyz(q: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """3x3 rotation matrix of the unit quaternion ``q`` (w, x, y, z), written into ``out``."""
+    return rotation_from_quaternion(float(q[0]), float(q[1]), float(q[2]), float(q[3]), out)
 
 
 def quaternion_multiply_wxyz(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:

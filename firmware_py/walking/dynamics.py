@@ -29,6 +29,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
+from firmware_py.estimation.quaternion import rotation_from_quaternion
 from firmware_py.model import RobotModel
 from firmware_py.walking.config import AnkleConfig
 
@@ -85,8 +86,10 @@ class DynamicsFeedforward:
         q[3:7] = quaternion_pelvis_to_world_xyzw
         self.model.index.joints_into_q(joint_position_rad, q)
         self.model.index.joints_into_v(joint_velocity_rad_s, v)
-        rotation = pin.Quaternion(q[6], q[3], q[4], q[5]).toRotationMatrix()
-        np.copyto(self._rotation, rotation)
+        # Scalar maths into a preallocated matrix: a pin.Quaternion per cycle leaves blocks
+        # alive (seen by the allocation test).
+        rotation_from_quaternion(float(q[6]), float(q[3]), float(q[4]), float(q[5]),
+                                 self._rotation)
         np.matmul(linear_velocity_in_world_m_s, self._rotation, out=v[0:3])
         np.matmul(angular_velocity_in_world_rad_s, self._rotation, out=v[3:6])
 

@@ -4,8 +4,7 @@ The estimator gives the whole-body CoM in world; the model's kinematics of the m
 (pelvis attitude from the IMU) give every frame relative to that CoM. So the pelvis origin is
 ``com_estimate - (com - pelvis)_model`` and a sole ``com_estimate + (sole - com)_model``: the
 same world frame as the CoM estimate and the footholds, with no base position needed.
-Also the rotation of an (x, y, z, w) quaternion and the pose the swing leg's IK uses, blended
-from the reference to the measured pelvis.
+Also the pelvis pose the swing leg's IK uses, blended from the reference to the measured one.
 """
 
 from __future__ import annotations
@@ -13,24 +12,10 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
+from firmware_py.estimation.quaternion import rotation_from_quaternion
 from firmware_py.model import RobotModel
 
 SIDES = ("right", "left")
-
-
-def rotation_from_quaternion_xyzw(x: float, y: float, z: float, w: float,
-                                  out: np.ndarray) -> np.ndarray:
-    """The 3x3 rotation of a unit quaternion (x, y, z, w) into ``out``."""
-    out[0, 0] = 1.0 - 2.0 * (y * y + z * z)
-    out[0, 1] = 2.0 * (x * y - z * w)
-    out[0, 2] = 2.0 * (x * z + y * w)
-    out[1, 0] = 2.0 * (x * y + z * w)
-    out[1, 1] = 1.0 - 2.0 * (x * x + z * z)
-    out[1, 2] = 2.0 * (y * z - x * w)
-    out[2, 0] = 2.0 * (x * z - y * w)
-    out[2, 1] = 2.0 * (y * z + x * w)
-    out[2, 2] = 1.0 - 2.0 * (x * x + y * y)
-    return out
 
 
 class MeasuredKinematics:
@@ -81,4 +66,4 @@ def blend_pelvis_pose(weight: float, reference_m: np.ndarray, measured_m: np.nda
     x, y, z = weight * measured_xyzw[0], weight * measured_xyzw[1], weight * measured_xyzw[2]
     w = 1.0 - weight + weight * measured_xyzw[3]
     n = (x * x + y * y + z * z + w * w) ** 0.5
-    rotation_from_quaternion_xyzw(x / n, y / n, z / n, w / n, rotation_out)
+    rotation_from_quaternion(w / n, x / n, y / n, z / n, rotation_out)

@@ -16,8 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from firmware_py.estimation.quaternion import rotation_from_quaternion
 from firmware_py.runtime.state import RobotState
-from firmware_py.walking.kinematics import rotation_from_quaternion_xyzw
 
 
 class MeasuredState:
@@ -48,7 +48,7 @@ class MeasuredState:
         w, x, y, z = w / norm, x / norm, y / norm, z / norm
         q = self.quaternion_xyzw
         q[0], q[1], q[2], q[3] = x, y, z, w
-        r = rotation_from_quaternion_xyzw(x, y, z, w, self.rotation_pelvis_to_world)
+        r = rotation_from_quaternion(w, x, y, z, self.rotation_pelvis_to_world)
         np.matmul(r, gyro, out=self.angular_velocity_in_world_rad_s)
         estimate = state.estimate
         self.cop_feet_in_world_m[0] = estimate.cop_right_in_world_m

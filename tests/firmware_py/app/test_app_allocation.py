@@ -26,7 +26,8 @@ def test_steady_state_growth_does_not_scale_with_the_cycles_and_gc_never_runs() 
     growth_n = figures["firmware_blocks_growth_n_cycles"]
     growth_10n = figures["firmware_blocks_growth_10n_cycles"]
     # A loop allocating one surviving block per cycle would show 9 * N = 450 more over 10 N;
-    # anything that allocates per cycle at all fails well below that. (Measured: a few blocks,
-    # plus ~0.06 blocks per cycle kept alive at walking/dynamics.py's pin.Quaternion line.)
-    assert growth_10n - growth_n <= max(ZERO_GROWTH_TOLERANCE_BLOCKS, 2 * N), (growth_n, growth_10n)
+    # anything that allocates per cycle at all fails well below that. (Measured: 6 blocks, the
+    # few Python ints counters grew into; a pin.Quaternion per cycle in the dynamics left
+    # 0.06-0.26 blocks per cycle alive and failed this.)
+    assert growth_10n - growth_n <= ZERO_GROWTH_TOLERANCE_BLOCKS, (growth_n, growth_10n)
     assert figures["gc_collections_in_loop"] == 0
