@@ -94,13 +94,18 @@ class ComKalmanFilter:
         np.matmul(self._product, f.T, out=self._covariance_scratch)
         np.add(self._covariance_scratch, self._noise, out=self.covariance)
 
-    def update(self, component: int, measurement: np.ndarray, variance: float) -> None:
+    def update(self, component: int, measurement: np.ndarray, variance: float,
+               gate_sigma: float | None = None) -> None:
         """Fuse a direct measurement of row ``component`` (one value per column) with noise
-        ``variance`` (in that row's unit squared)."""
+        ``variance`` (in that row's unit squared); with ``gate_sigma`` the innovation is
+        clipped to that many of its standard deviations (robust to outliers)."""
         p = self.covariance
         innovation_variance = float(p[component, component]) + variance
         np.divide(p[:, component : component + 1], innovation_variance, out=self._gain)
         np.subtract(measurement, self.state[component], out=self._innovation[0])
+        if gate_sigma is not None:
+            bound = gate_sigma * innovation_variance**0.5
+            np.clip(self._innovation, -bound, bound, out=self._innovation)
         # x += K (z - x_c);  P -= K P_c  (P_c: the measured row; P stays symmetric).
         np.multiply(self._gain, self._innovation, out=self._state_scratch)
         self.state += self._state_scratch
@@ -120,6 +125,8 @@ class ComStateFilter:
       filter integrates it back, so the differencing's noise does not accumulate;
     - optionally (horizontal only) the LIP acceleration ``omega^2 (c - p_cop)``.
 
+The acceleration measurements' innovations are clipped at ``acceleration_gate_sigma``.
+
     After :meth:`update`: ``position_m``, ``velocity_m_s``, ``acceleration_m_s2`` (3 each).
     """
 
@@ -136,6 +143,7 @@ class ComStateFilter:
         imu, lip = config.imu_acceleration_std_m_s2, config.lip_acceleration_std_m_s2
         self._imu_variance = None if imu is None else imu * imu
         self._lip_variance = None if lip is None else lip * lip
+        self._gate = config.acceleration_gate_sigma
         self.position_m = np.zeros(3)
         self.velocity_m_s = np.zeros(3)
         self.acceleration_m_s2 = np.zeros(3)
@@ -148,6 +156,17 @@ class ComStateFilter:
     def reset(self) -> None:
         """The next update starts the filters at its kinematic CoM, at rest."""
         self.started = False
+
+    def shift(self, delta_m: np.ndarray) -> None:
+        """Move the position estimate by ``delta_m`` (x, y, z) [m], velocity and acceleration
+        unchanged: a correction of the frame the kinematic CoM is measured in."""
+        if not self.started:
+            return
+        self.horizontal.state[POSITION, 0] += float(delta_m[0])
+        self.horizontal.state[POSITION, 1] += float(delta_m[1])
+        self.vertical.state[POSITION, 0] += float(delta_m[2])
+        for k in range(3):
+            self.position_m[k] += float(delta_m[k])
 
     def update(
         self,
@@ -178,13 +197,13 @@ class ComStateFilter:
         if self._imu_variance is not None:
             carried += imu_acceleration_in_world_m_s2
             xy[0], xy[1], z[0] = carried[0], carried[1], carried[2]
-            h.update(ACCELERATION, xy, self._imu_variance)
-            v.update(ACCELERATION, z, self._imu_variance)
+            h.update(ACCELERATION, xy, self._imu_variance, self._gate)
+            v.update(ACCELERATION, z, self._imu_variance, self._gate)
         if self._lip_variance is not None and cop_xy_m is not None:
             w2 = omega_per_s * omega_per_s
             xy[0] = w2 * (float(com_kinematic_m[0]) - float(cop_xy_m[0]))
             xy[1] = w2 * (float(com_kinematic_m[1]) - float(cop_xy_m[1]))
-            h.update(ACCELERATION, xy, self._lip_variance)
+            h.update(ACCELERATION, xy, self._lip_variance, self._gate)
         for row, out in ((POSITION, self.position_m), (VELOCITY, self.velocity_m_s),
                          (ACCELERATION, self.acceleration_m_s2)):  # fmt: skip
             out[0:2] = h.state[row]

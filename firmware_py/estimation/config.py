@@ -75,20 +75,61 @@ class AttitudeConfig:
 class ContactConfig:
     """Contact of each foot from its F/T vertical force, with hysteresis [N].
 
-    A foot touches down when the force exceeds ``on_force_n`` and lifts off when it falls
-    below ``off_force_n`` (< ``on_force_n``); the robot's weight is ~440 N.
+    A foot touches down when the force exceeds ``on_force_n`` and lifts off when it has stayed
+    below ``off_force_n`` (< ``on_force_n``) for ``lift_off_cycles`` cycles in a row; the
+    robot's weight is ~440 N. The wait is for landings: the swing foot's impact (several times
+    the body weight for a few ms) unloads the stance foot, or both, for a cycle or two, and a
+    foot that never left its place must not be re-anchored where a bounce put the estimate.
     """
 
     on_force_n: float = 50.0
     off_force_n: float = 25.0
+    lift_off_cycles: int = 4
 
     def __post_init__(self) -> None:
         _require_positive(self)
+        if isinstance(self.lift_off_cycles, bool) or not isinstance(self.lift_off_cycles, int):
+            raise EstimatorConfigError(
+                f"ContactConfig.lift_off_cycles: must be an int >= 1, got {self.lift_off_cycles!r}"
+            )
         if self.off_force_n >= self.on_force_n:
             raise EstimatorConfigError(
                 f"ContactConfig.off_force_n: must be < on_force_n ({self.on_force_n}), "
                 f"got {self.off_force_n}"
             )
+
+
+@dataclass(frozen=True)
+class LevelConfig:
+    """Accelerometer level calibration while standing (:mod:`~.level`).
+
+    - ``enabled``: calibrate at the first still stand (False: trust the accelerometer).
+    - ``settle_s``: stillness before the average begins [s] (a robot just set down still
+      rocks on its soles).
+    - ``duration_s``: stillness averaged [s].
+    - ``min_foot_force_n``: each foot must carry at least this [N] (both soles flat).
+    - ``still_gyro_rad_s``: the norm of the gyro rate (its bias removed) must stay below
+      this [rad/s].
+    - ``max_bias_m_s2``: a larger result is not a bias (the robot was not level, or not
+      still): the calibration starts over [m/s^2].
+    - ``stance_tilt_gain_per_s``: the same assumption while walking
+      (:mod:`~.stance_tilt`): the attitude's tilt is pulled towards the up of every sole
+      that carries ``stance_min_force_n`` [N] with its CoP within ``stance_cop_fraction`` of
+      the sole's half-length and half-width, at this rate [1/s]; 0: off (uneven ground).
+    """
+
+    enabled: bool = True
+    settle_s: float = 0.2
+    duration_s: float = 0.3
+    min_foot_force_n: float = 100.0
+    still_gyro_rad_s: float = 0.02
+    max_bias_m_s2: float = 0.5
+    stance_tilt_gain_per_s: float = 2.0
+    stance_min_force_n: float = 100.0
+    stance_cop_fraction: float = 0.6
+
+    def __post_init__(self) -> None:
+        _require_positive(self, allow_zero=("settle_s", "stance_tilt_gain_per_s"))
 
 
 @dataclass(frozen=True)
@@ -121,6 +162,11 @@ class ComFilterConfig:
       horizontal measurement [m/s^2]; None: not used (it is blind to pushes: an external
       force is exactly what it does not see, so it drags the estimate back during a push:
       0.5 m/s^2 quadruples the CoM velocity error of a 100 N push).
+    - ``acceleration_gate_sigma``: the acceleration measurements' innovation is clipped to
+      this many of its standard deviations (a Huber-type robust update) [-]; None: no clip.
+      A landing's impact puts a 10-20 m/s^2 spike of one or two samples into the carried IMU
+      acceleration (the CoM itself changes speed by ~2 cm/s); unclipped, the filter takes it
+      as a 4-5 cm/s velocity change. A 100 N push (2.2 m/s^2) stays inside 3 sigma.
     - ``initial_*_std``: standard deviations of the first estimate (position from the first
       kinematic CoM, velocity and acceleration zero).
     """
@@ -129,13 +175,15 @@ class ComFilterConfig:
     position_std_m: float = 0.002
     imu_acceleration_std_m_s2: float | None = 1.0
     lip_acceleration_std_m_s2: float | None = None
+    acceleration_gate_sigma: float | None = 3.0
     initial_position_std_m: float = 0.01
     initial_velocity_std_m_s: float = 0.1
     initial_acceleration_std_m_s2: float = 1.0
 
     def __post_init__(self) -> None:
         _require_positive(self)
-        for name in ("imu_acceleration_std_m_s2", "lip_acceleration_std_m_s2"):
+        for name in ("imu_acceleration_std_m_s2", "lip_acceleration_std_m_s2",
+                     "acceleration_gate_sigma"):
             value = getattr(self, name)
             if value is not None and not (math.isfinite(value) and value > 0.0):
                 raise EstimatorConfigError(
@@ -234,6 +282,7 @@ class EstimatorConfig:
     lip_com_height_m: float = 0.65
     attitude: AttitudeConfig = field(default_factory=AttitudeConfig)
     contact: ContactConfig = field(default_factory=ContactConfig)
+    level: LevelConfig = field(default_factory=LevelConfig)
     odometry: OdometryConfig = field(default_factory=OdometryConfig)
     com_filter: ComFilterConfig = field(default_factory=ComFilterConfig)
     push: PushConfig = field(default_factory=PushConfig)

@@ -1,9 +1,11 @@
 """Contact state of each foot from its ankle F/T vertical force, with hysteresis.
 
 A foot touches down when the vertical force the foot exerts on the leg (the sensor's force z,
-+m g per foot standing) rises above the "on" threshold and lifts off when it falls below the
-lower "off" threshold; in between it keeps its state, so noise around one threshold cannot make
-the contact chatter. The swing foot's own weight and inertia read a few newtons either way.
++m g per foot standing) rises above the "on" threshold and lifts off when it has stayed below
+the lower "off" threshold for ``lift_off_cycles`` cycles in a row; in between it keeps its
+state, so noise around one threshold cannot make the contact chatter, and a landing's impact,
+which unloads the other foot for a cycle or two, is not a lift-off. The swing foot's own weight
+and inertia read a few newtons either way.
 
 The support weights (how much each stance foot counts in the odometry) are the vertical forces
 above the "off" threshold: they go to zero continuously as a foot unloads, before it lifts off.
@@ -41,6 +43,7 @@ class FootContacts:
         self.touched_down = [False, False]
         self.lifted_off = [False, False]
         self.support_weight = [0.0, 0.0]
+        self._below = [0, 0]  # cycles in a row below the lift-off force, while in contact
 
     def reset(self) -> None:
         """Both feet out of contact, no events."""
@@ -49,6 +52,7 @@ class FootContacts:
             self.touched_down[i] = False
             self.lifted_off[i] = False
             self.support_weight[i] = 0.0
+            self._below[i] = 0
 
     def update(self, left_vertical_force_n: float, right_vertical_force_n: float) -> None:
         """New contact states from the two vertical forces [N]."""
@@ -56,10 +60,20 @@ class FootContacts:
         for i, force in ((LEFT, left_vertical_force_n), (RIGHT, right_vertical_force_n)):
             before = self.in_contact[i]
             now = contact_with_hysteresis(before, force, c.on_force_n, c.off_force_n)
+            if before and not now:
+                self._below[i] += 1
+                now = self._below[i] < c.lift_off_cycles
+            if now:
+                self._below[i] = 0 if force >= c.off_force_n else self._below[i]
             self.in_contact[i] = now
             self.touched_down[i] = now and not before
             self.lifted_off[i] = before and not now
             self.support_weight[i] = max(0.0, force - c.off_force_n) if now else 0.0
+
+    @property
+    def loaded(self) -> bool:
+        """Whether some foot carries weight (a force above the lift-off force)."""
+        return self.support_weight[LEFT] > 0.0 or self.support_weight[RIGHT] > 0.0
 
     @property
     def count(self) -> int:

@@ -44,9 +44,11 @@ from firmware_py.estimation.cop import (
     vertical_force_in_world_n,
 )
 from firmware_py.estimation.external_force import BelowSensorMomentum, ExternalForceObserver
+from firmware_py.estimation.level import LevelCalibration
 from firmware_py.estimation.odometry import LegOdometry
 from firmware_py.estimation.push import PushDetector, dcm_error_m, unexplained_dcm_rate_m_s
-from firmware_py.estimation.quaternion import quaternion_multiply_wxyz
+from firmware_py.estimation.quaternion import align_up_wxyz, quaternion_multiply_wxyz
+from firmware_py.estimation.stance_tilt import StanceTilt
 from firmware_py.model import RobotModel
 from firmware_py.runtime.state import EstimateState, ForceTorqueState, RobotState
 from protocol.robot import RobotDescription
@@ -80,10 +82,20 @@ class StateEstimator:
         c = self.config
         self.omega_per_s = c.lip_omega_per_s
         self.attitude = AttitudeFilter(c.attitude, c.gravity_m_s2)
+        self.level = LevelCalibration(c.level, c.gravity_m_s2)
+        self.specific_force_m_s2 = np.zeros(3)  # the accelerometer less the level bias
+        self._up_in_imu = np.zeros(3)
+        self._soles_up = np.zeros(3)
+        self._com_before_m = np.zeros(3)
         self.contacts = FootContacts(c.contact)
         self.odometry = LegOdometry(model, c.odometry)
         self.com = ComStateFilter(c.com_filter)
         mounting, self.sensor_height_m = self._fixed_geometry()
+        feet = {foot.side: foot for foot in self.description.feet}
+        self.stance_tilt = StanceTilt(
+            c.level, model, SIDES, self.sensor_height_m,
+            tuple((0.5 * feet[s].length_m, 0.5 * feet[s].width_m) for s in SIDES),  # type: ignore[arg-type]
+        )
         self.below_sensors = BelowSensorMomentum(model, self.description)
         self.external_force = ExternalForceObserver(
             c.external_force, model.total_mass_kg, self.below_sensors.total_kg, c.gravity_m_s2
@@ -126,6 +138,7 @@ class StateEstimator:
     def reset(self) -> None:
         """Start over at the next update (attitude, feet placement, filters, push state)."""
         self.attitude.reset()
+        self.level.reset()
         self.contacts.reset()
         self.odometry.reset()
         self.com.reset()
@@ -137,38 +150,31 @@ class StateEstimator:
         imu = state.sensors.imu
         attitude = self.attitude
         started = self.com.started
+        np.subtract(imu.accel_m_s2, self.level.bias_m_s2, out=self.specific_force_m_s2)
         attitude.update(
             imu.gyro_rad_s,
-            imu.accel_m_s2,
+            self.specific_force_m_s2,
             imu.quaternion_wxyz,
             dt_s,
             self.com.acceleration_m_s2 if started else None,
         )
-        quaternion_multiply_wxyz(
-            attitude.quaternion_wxyz,
-            self._imu_in_pelvis_conjugate_wxyz,
-            self.pelvis_quaternion_wxyz,
-        )
-        np.matmul(
-            self._rotation_imu_to_pelvis,
-            attitude.angular_velocity_rad_s,
-            out=self.pelvis_angular_velocity_rad_s,
-        )
         left, right = state.sensors.ft_left, state.sensors.ft_right
         self.contacts.update(float(left.force_n[2]), float(right.force_n[2]))
-        odometry = self.odometry
-        odometry.update(
-            state.joints.position_rad,
-            state.joints.velocity_rad_s,
-            self.pelvis_quaternion_wxyz,
-            self.pelvis_angular_velocity_rad_s,
-            self.contacts,
-        )
-        e = state.estimate
+        self._kinematics(state)
+        if self._level(imu.accel_m_s2, attitude.angular_velocity_rad_s, left, right, dt_s):
+            # The tilt was just aligned: the kinematic CoM moves with it (mm). That is a
+            # correction, not a motion: the CoM filter's position takes the same step.
+            np.copyto(self._com_before_m, self.odometry.com_in_world_m)
+            self._kinematics(state)
+            np.subtract(self.odometry.com_in_world_m, self._com_before_m, out=self._com_before_m)
+            self.com.shift(self._com_before_m)
+        odometry, e = self.odometry, state.estimate
         self._measured_cop(e, left, right)
+        if self.level.done:  # after the calibration: the accelerometer's own tilt is right
+            self.stance_tilt.update(attitude.quaternion_wxyz, (left, right), dt_s)
         acceleration_in_world_m_s2(
             attitude.quaternion_wxyz,
-            imu.accel_m_s2,
+            self.specific_force_m_s2,
             self.config.gravity_m_s2,
             self.imu_acceleration_in_world_m_s2,
         )
@@ -177,7 +183,7 @@ class StateEstimator:
             odometry.com_in_world_m,
             odometry.com_minus_imu_rate_m_s,
             self.imu_acceleration_in_world_m_s2,
-            e.cop_measured_in_world_m if self.contacts.count > 0 else None,
+            e.cop_measured_in_world_m if self.contacts.loaded else None,
             self.omega_per_s,
             dt_s,
         )
@@ -202,6 +208,46 @@ class StateEstimator:
             or contacts.lifted_off[LEFT] or contacts.lifted_off[RIGHT],
         )  # fmt: skip
 
+    def _kinematics(self, state: RobotState) -> None:
+        """The pelvis attitude and rate from the IMU's, then the leg odometry."""
+        quaternion_multiply_wxyz(
+            self.attitude.quaternion_wxyz,
+            self._imu_in_pelvis_conjugate_wxyz,
+            self.pelvis_quaternion_wxyz,
+        )
+        np.matmul(
+            self._rotation_imu_to_pelvis,
+            self.attitude.angular_velocity_rad_s,
+            out=self.pelvis_angular_velocity_rad_s,
+        )
+        self.odometry.update(
+            state.joints.position_rad,
+            state.joints.velocity_rad_s,
+            self.pelvis_quaternion_wxyz,
+            self.pelvis_angular_velocity_rad_s,
+            self.contacts,
+        )
+
+    def _level(self, accel_m_s2: np.ndarray, gyro_rad_s: np.ndarray, left: ForceTorqueState,
+               right: ForceTorqueState, dt_s: float) -> bool:
+        """The level calibration's cycle (after the odometry's kinematics): the soles' mean
+        z axis in IMU axes is the kinematic up; when the calibration completes, the
+        attitude's tilt is aligned with it and True is returned."""
+        level = self.level
+        if level.done:
+            return False
+        placements = self.model.data.oMf
+        soles, up = self._soles_up, self._up_in_imu
+        np.add(placements[self.model.sole_frame_id[SIDES[LEFT]]].rotation[:, 2],
+               placements[self.model.sole_frame_id[SIDES[RIGHT]]].rotation[:, 2], out=soles)
+        np.matmul(soles, placements[self.model.imu_frame_id].rotation, out=up)  # R_imu^T
+        up /= float(np.sqrt(up @ up))
+        if not level.update(accel_m_s2, gyro_rad_s, up, float(left.force_n[2]),
+                            float(right.force_n[2]), dt_s):
+            return False
+        align_up_wxyz(self.attitude.quaternion_wxyz, level.up_in_imu)
+        return True
+
     def _sensor_forces_in_world(self, left: ForceTorqueState, right: ForceTorqueState) -> None:
         """Both F/T forces in world axes (each turned with its foot's estimated orientation),
         added into ``sensor_force_in_world_n``."""
@@ -220,7 +266,7 @@ class StateEstimator:
                                (RIGHT, right, e.cop_right_in_world_m)):  # fmt: skip
             rotation = odometry.rotation_ft_to_world[i]
             forces[i] = vertical_force_in_world_n(rotation, sensor.force_n)
-            if self.contacts.in_contact[i]:
+            if self.contacts.support_weight[i] > 0.0:  # carrying: its CoP is defined
                 cop_in_sensor_frame(
                     sensor.force_n, sensor.torque_nm, self.sensor_height_m[i], self._cop_in_sensor
                 )
@@ -230,13 +276,15 @@ class StateEstimator:
                 out[0], out[1] = self._cop_in_world[0], self._cop_in_world[1]
             else:
                 out[0], out[1] = odometry.sole_in_world_m[i, 0], odometry.sole_in_world_m[i, 1]
-        in_left, in_right = self.contacts.in_contact[LEFT], self.contacts.in_contact[RIGHT]
-        if in_left or in_right:
+        # Weighted by the vertical forces of the feet that carry weight; with none (in the
+        # air, or a landing's bounce) the last measured CoP is held.
+        weights = self.contacts.support_weight
+        if self.contacts.loaded:
             combine_cops_xy(
                 e.cop_left_in_world_m,
-                max(forces[LEFT], 0.0) if in_left else 0.0,
+                max(forces[LEFT], 0.0) if weights[LEFT] > 0.0 else 0.0,
                 e.cop_right_in_world_m,
-                max(forces[RIGHT], 0.0) if in_right else 0.0,
+                max(forces[RIGHT], 0.0) if weights[RIGHT] > 0.0 else 0.0,
                 e.cop_measured_in_world_m,
             )
 

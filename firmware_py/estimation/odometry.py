@@ -8,8 +8,14 @@ anchor ``a_i``, and ``p_base = a_i - r_i``; in double support the feet's estimat
 with weights (their vertical forces above the lift-off threshold, so a foot fades out smoothly
 as it unloads). When a foot touches down, its anchor is latched from the current estimate (the
 base from the feet that were already standing), so the base does not jump at a support switch.
-With no foot in contact the base is held. At the first update both soles are put on the ground
-around the configured midpoint (the world frame's definition).
+A lightly loaded foot can still slide (a landing foot skids a few millimetres, a bounce unloads
+the stance foot for a cycle), and its anchor would then disagree with the loaded foot's; as the
+weight moves over, the base would follow that disagreement, a few millimetres lost at every
+support switch. So after each update every standing foot's anchor is pulled towards where the
+kinematics from the base put it, by ``1 - w_i / w_max`` (``w_max`` the most loaded foot's
+weight): the most loaded foot's anchor stays, a barely loaded one follows the base, and equal
+loads keep both. With no foot in contact the base is held. At the first update both soles are
+put on the ground around the configured midpoint (the world frame's definition).
 
 All outputs are preallocated arrays, rewritten in place; foot rows are ``LEFT`` = 0,
 ``RIGHT`` = 1 (:mod:`firmware_py.estimation.contact`).
@@ -106,6 +112,7 @@ class LegOdometry:
                         self.base_position_in_world_m,
                         out=self.anchor_in_world_m[i],
                     )
+            self._lighter_feet_follow(contacts)
         self._write_outputs()
 
     def _relative_rates(self, imu_relative_m: np.ndarray) -> None:
@@ -154,6 +161,25 @@ class LegOdometry:
                 estimate[1] += w * float(self.anchor_in_world_m[i, 1] - self._sole_relative_m[i, 1])
                 estimate[2] += w * float(self.anchor_in_world_m[i, 2] - self._sole_relative_m[i, 2])
         np.copyto(self.base_position_in_world_m, estimate)
+
+    def _lighter_feet_follow(self, contacts: FootContacts) -> None:
+        """Pull each standing foot's anchor towards ``base + r_i`` by ``1 - w_i / w_max``."""
+        heaviest = 0.0
+        for i in (LEFT, RIGHT):
+            if contacts.in_contact[i]:
+                heaviest = max(heaviest, contacts.support_weight[i])
+        if heaviest <= 0.0:
+            return  # every standing foot at the lift-off force: nothing to prefer
+        base = self.base_position_in_world_m
+        for i in (LEFT, RIGHT):
+            if not contacts.in_contact[i]:
+                continue
+            gain = 1.0 - contacts.support_weight[i] / heaviest
+            if gain <= 0.0:
+                continue
+            anchor, relative = self.anchor_in_world_m[i], self._sole_relative_m[i]
+            for k in range(3):
+                anchor[k] += gain * (float(base[k] + relative[k]) - float(anchor[k]))
 
     def _write_outputs(self) -> None:
         """Every frame position = relative position + base; q gets the base translation."""

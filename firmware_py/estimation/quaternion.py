@@ -80,3 +80,26 @@ def integrate_quaternion_wxyz(
     norm = math.sqrt(nw * nw + nx * nx + ny * ny + nz * nz)
     q[0], q[1], q[2], q[3] = nw / norm, nx / norm, ny / norm, nz / norm
     return q
+
+
+def align_up_wxyz(q: np.ndarray, up_in_frame: np.ndarray) -> np.ndarray:
+    """Turn ``q`` in place by the least rotation after which the world's up, seen in the
+    frame, is ``up_in_frame`` (unit); yaw about that axis is kept.
+
+    With ``b = R(q)^T e_z`` the believed up, ``q <- q * d`` where ``d`` turns ``up_in_frame``
+    onto ``b`` (axis ``u x b``), so that ``R(q d)^T e_z = up_in_frame``.
+    """
+    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    # Third row of R(q): the world z axis in frame axes.
+    bx, by, bz = 2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)
+    ux, uy, uz = float(up_in_frame[0]), float(up_in_frame[1]), float(up_in_frame[2])
+    ax, ay, az = uy * bz - uz * by, uz * bx - ux * bz, ux * by - uy * bx
+    s = math.sqrt(ax * ax + ay * ay + az * az)
+    if s < 1e-12:
+        return q
+    half = 0.5 * math.atan2(s, ux * bx + uy * by + uz * bz)
+    k = math.sin(half) / s
+    d = np.array([math.cos(half), ax * k, ay * k, az * k])
+    quaternion_multiply_wxyz(q, d, q)
+    q /= math.sqrt(float(q @ q))
+    return q

@@ -177,6 +177,10 @@ class WalkingConfig:
         acceleration_filter_s: time constant of the low-pass on the reference joint
             accelerations (differences of the IK references) fed to the inverse dynamics [s].
         joint_acceleration_limit_rad_s2: clip of those accelerations [rad/s^2].
+        knee_min_rad: the least knee bend the leg IK returns [rad]. Near full extension the
+            reach hardly grows (``2 l cos(k / 2)``: 6.7 mm between 0.3 rad and straight) while
+            the angle is the whole margin to the knee's limit at 0 rad: a stance or swing leg
+            asked for 0.02 rad overshot into the limit (JOINT_LIMIT) in the whole stack.
         swing, touchdown, com, ankle, joints: the parts.
     """
 
@@ -194,6 +198,7 @@ class WalkingConfig:
     settle_s: float = 0.5
     acceleration_filter_s: float = 0.01
     joint_acceleration_limit_rad_s2: float = 300.0
+    knee_min_rad: float = 0.3
     swing: SwingConfig = field(default_factory=SwingConfig)
     touchdown: TouchdownConfig = field(default_factory=TouchdownConfig)
     com: ComConfig = field(default_factory=ComConfig)

@@ -65,7 +65,8 @@ class WalkingController:
         d = self.model.description
         count = len(d.joint_names)
         legs = {leg.side: leg for leg in d.legs}
-        self.leg_ik = [LegIk(LegGeometry.from_leg(legs[s])) for s in SIDES]
+        self.leg_ik = [LegIk(LegGeometry.from_leg(legs[s], self.config.knee_min_rad))
+                       for s in SIDES]
         self.leg_index = [np.array([d.joint_names.index(n) for n in legs[s].joints])
                           for s in SIDES]
         self.measured = MeasuredState(attitude)

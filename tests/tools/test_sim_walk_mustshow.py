@@ -4,11 +4,10 @@ its brick (sole centre within 2 cm of the brick's), no fall, in both timing mode
 forward at mid single support of step 3 survived with optimized timing by a shorter step, a
 backward pull by a longer one.
 
-They are expected to fail (strict: they report when they start passing) until the walking
-controller and the estimator cope with what the direct harness does not have: the estimator's
-CoM drift at touchdowns (the landed foot slides ~5 mm after the first contact while its
-odometry anchor is latched), the IMU's orientation noise and bias read raw by the controller,
-and the F/T frames' rate and quantisation (measured in the sim walk report).
+They are expected to fail (strict: they report when they start passing) until the whole stack
+lands as precisely as the direct harness. Seed 0 now walks all 11 steps with optimized timing
+(seeds 0-4: 5 of 5) but lands up to 31 mm off a brick; fixed timing falls after 9 (2 of 5
+seeds walk); the forward push at step 3 ends in a lateral fall (hip roll at its limit).
 """
 
 from __future__ import annotations
@@ -24,10 +23,9 @@ from tools.sim_walk.run import run_sim_walk
 
 NOT_YET = pytest.mark.xfail(
     strict=True,
-    reason="the whole stack falls after 1-4 steps (seeds 0-4, both timings): a stance or swing "
-    "knee stretched to the IK's clamp trips JOINT_LIMIT (knee < 0 rad) late in single "
-    "support, with the estimated CoM 1-2 cm behind the truth (it steps back a few mm in "
-    "each double support); see tools/sim_walk",
+    reason="seed 0: optimized timing walks 11 steps but lands up to 31 mm off a brick (2 cm "
+    "allowed); fixed timing falls after 9 steps; a 100 N forward push at step 3 ends in a "
+    "lateral fall (hip roll limit); see the module docstring",
 )
 LANDING_TOLERANCE_M = 0.02
 

@@ -39,7 +39,9 @@ class SimWalkConfig:
             attitude filter learns the gyro bias while the robot is still
             (``AttitudeConfig.startup_s``, 0.5 s), as on a gantry; then the glue lets go.
         stand_s: time standing on the bricks (standing controller, harness released) before
-            the operator's walk command [s].
+            the operator's walk command [s]; it includes the estimator's level calibration
+            (:class:`~firmware_py.estimation.config.LevelConfig`: 0.2 s settling, 0.3 s
+            average).
         rest_s: time at rest after the last step before the operator stop [s].
         landing_check_delay_s: a landed sole is compared with its brick this long after the
             touchdown [s].
@@ -58,7 +60,7 @@ class SimWalkConfig:
     seed: int = 0
     pushes: tuple[Push, ...] = ()
     harness_s: float = 1.0
-    stand_s: float = 0.5
+    stand_s: float = 0.8
     rest_s: float = 1.0
     landing_check_delay_s: float = 0.1
     fall_height_fraction: float = 0.6

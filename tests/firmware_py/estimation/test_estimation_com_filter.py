@@ -129,3 +129,65 @@ def test_a_direct_measurement_pulls_the_state_by_the_kalman_gain(columns: int) -
     kf.update(POSITION, np.full(columns, 1.0), 0.01)  # prior variance 0.01: halfway
     assert np.allclose(kf.state[POSITION], 0.5)
     assert kf.covariance[0, 0] == pytest.approx(0.005)
+
+
+def _velocity_errors(gate: float | None, spike: float, push: float) -> tuple[float, float]:
+    """Constant 0.2 m/s walk; one acceleration sample of ``spike`` [m/s^2] at 1 s (an impact)
+    then, from 2 s, a sustained ``push`` [m/s^2]. Returns the worst velocity error within
+    50 ms of the spike and the velocity error 60 ms into the push [m/s]."""
+    kf = ComKalmanFilter(1, 100.0, (0.01, 0.1, 1.0))
+    kf.reset(np.zeros(1))
+    kf.state[VELOCITY] = 0.2
+    position, velocity, after_spike = 0.0, 0.2, 0.0
+    for k in range(int(2.06 / DT)):
+        t = k * DT
+        acceleration = push if t >= 2.0 else 0.0
+        position += velocity * DT + 0.5 * acceleration * DT * DT
+        velocity += acceleration * DT
+        kf.predict(DT)
+        kf.update(POSITION, np.array([position]), 0.002**2)
+        measured = acceleration + (spike if k == int(1.0 / DT) else 0.0)
+        kf.update(ACCELERATION, np.array([measured]), 1.0, gate)
+        if 1.0 <= t <= 1.05:
+            after_spike = max(after_spike, abs(float(kf.state[VELOCITY, 0]) - velocity))
+    return after_spike, abs(float(kf.state[VELOCITY, 0]) - velocity)
+
+
+def test_the_acceleration_gate_clips_an_impact_spike_but_passes_a_push() -> None:
+    """A landing's 18 m/s^2 one-sample spike: the clipped update keeps the velocity error to
+    a third of the plain update's; a 100 N push (2.2 m/s^2 sustained) is tracked alike."""
+    gated_spike, gated_push = _velocity_errors(3.0, 18.0, 2.2)
+    plain_spike, plain_push = _velocity_errors(None, 18.0, 2.2)
+    assert plain_spike > 0.03
+    assert gated_spike < plain_spike / 3.0
+    assert gated_push == pytest.approx(plain_push, rel=0.05, abs=1e-3)
+
+
+def test_state_filter_passes_the_configured_gate() -> None:
+    """ComStateFilter's IMU acceleration update is clipped at ``acceleration_gate_sigma``."""
+    errors = {}
+    for gate in (3.0, None):
+        f = ComStateFilter(ComFilterConfig(acceleration_gate_sigma=gate))
+        zero, worst = np.zeros(3), 0.0
+        for k in range(170):
+            spike = np.array([20.0, 0.0, 0.0]) if k == 150 else zero
+            f.update(np.array([0.0, 0.0, 0.65]), zero, spike, None, OMEGA, DT)
+            worst = max(worst, abs(float(f.velocity_m_s[0])))
+        errors[gate] = worst
+    assert errors[None] > 0.03 and errors[3.0] < errors[None] / 3.0
+
+
+def test_shift_moves_the_position_and_leaves_velocity_and_acceleration() -> None:
+    f = ComStateFilter(ComFilterConfig())
+    f.shift(np.array([1.0, 1.0, 1.0]))  # before the first update: nothing to move
+    zero = np.zeros(3)
+    for _ in range(50):
+        f.update(np.array([0.1, 0.2, 0.65]), zero, zero, None, OMEGA, DT)
+    before = (f.position_m.copy(), f.velocity_m_s.copy(), f.acceleration_m_s2.copy())
+    f.shift(np.array([0.004, -0.002, 0.001]))
+    assert np.allclose(f.position_m, before[0] + [0.004, -0.002, 0.001], atol=1e-15)
+    assert np.array_equal(f.velocity_m_s, before[1])
+    assert np.array_equal(f.acceleration_m_s2, before[2])
+    # The next measurement agrees with the shifted position: no velocity kick.
+    f.update(np.array([0.104, 0.198, 0.651]), zero, zero, None, OMEGA, DT)
+    assert np.allclose(f.velocity_m_s, before[1], atol=1e-3)

@@ -41,11 +41,44 @@ def test_events_count_and_support_weights() -> None:
     assert contacts.support_weight == pytest.approx([175.0, 35.0])
     contacts.update(26.0, 400.0)  # the left foot unloads: its weight fades to ~0 first
     assert contacts.in_contact == [True, True] and contacts.support_weight[LEFT] == 1.0
+    for _ in range(ContactConfig().lift_off_cycles - 1):
+        contacts.update(24.0, 420.0)  # below the lift-off force: weight 0, still standing
+        assert contacts.in_contact == [True, True] and contacts.support_weight[LEFT] == 0.0
     contacts.update(24.0, 420.0)
     assert contacts.lifted_off == [True, False] and contacts.support_weight[LEFT] == 0.0
-    assert contacts.support_weight[RIGHT] == 395.0
+    assert contacts.support_weight[RIGHT] == 395.0 and not contacts.in_contact[LEFT]
     contacts.reset()
     assert contacts.count == 0 and contacts.support_weight == [0.0, 0.0]
+
+
+def test_a_landing_bounce_of_the_stance_foot_is_not_a_lift_off() -> None:
+    """The swing foot's impact unloads the stance foot for a cycle or two (the plant shows
+    -24 N, then 400 N again): no events, no weight meanwhile; a real lift-off (below the
+    force for ``lift_off_cycles`` in a row) still comes through, and is not counted twice."""
+    contacts = FootContacts(ContactConfig(on_force_n=50.0, off_force_n=25.0, lift_off_cycles=3))
+    contacts.update(430.0, 0.0)
+    events = []
+    for left, right in [(-24.0, 3000.0), (-9.0, 500.0), (390.0, 0.0), (340.0, 0.0)]:
+        contacts.update(left, right)
+        events.append((contacts.touched_down[LEFT], contacts.lifted_off[LEFT]))
+        assert contacts.in_contact[LEFT]
+        assert contacts.loaded
+    assert events == [(False, False)] * 4
+    assert contacts.support_weight[LEFT] == 315.0
+    lifted = []
+    for _ in range(5):
+        contacts.update(3.0, 440.0)
+        lifted.append(contacts.lifted_off[LEFT])
+    assert lifted == [False, False, True, False, False] and not contacts.in_contact[LEFT]
+    contacts.update(0.0, 0.0)
+    assert not contacts.loaded
+
+
+def test_lift_off_cycles_must_be_a_positive_int() -> None:
+    with pytest.raises(EstimatorConfigError, match="lift_off_cycles"):
+        ContactConfig(lift_off_cycles=0)
+    with pytest.raises(EstimatorConfigError, match="lift_off_cycles"):
+        ContactConfig(lift_off_cycles=2.5)  # type: ignore[arg-type]
 
 
 def test_thresholds_must_be_ordered() -> None:

@@ -60,19 +60,22 @@ def test_cop_per_foot_combined_and_without_contact(model: RobotModel) -> None:
     assert np.allclose(e.com_position_in_world_m[:2], 0.0, atol=1e-3)
     assert np.allclose(e.com_velocity_in_world_m_s, 0.0, atol=1e-9)
 
-    # The right foot lifts: its "CoP" is its sole centre, the combined one the left foot's.
+    # The right foot unloads: at once its "CoP" is its sole centre and the combined one the
+    # left foot's; it lifts off lift_off_cycles later.
     load(right, 0.0, (0.0, 0.0))
-    estimator.update(state, DT)
+    for _ in range(estimator.config.contact.lift_off_cycles):
+        estimator.update(state, DT)
+        assert np.allclose(e.cop_right_in_world_m, soles[RIGHT, :2])
+        assert np.allclose(e.cop_measured_in_world_m, e.cop_left_in_world_m)
     assert estimator.contacts.in_contact == [True, False]
-    assert np.allclose(e.cop_right_in_world_m, soles[RIGHT, :2])
-    assert np.allclose(e.cop_measured_in_world_m, e.cop_left_in_world_m)
 
-    # No foot in contact (lifted): the combined CoP keeps its last value.
+    # No foot carrying weight: the combined CoP keeps its last value, also after lift-off.
     held = e.cop_measured_in_world_m.copy()
     load(left, 0.0, (0.0, 0.0))
-    estimator.update(state, DT)
+    for _ in range(estimator.config.contact.lift_off_cycles):
+        estimator.update(state, DT)
+        assert np.array_equal(e.cop_measured_in_world_m, held)
     assert estimator.contacts.count == 0
-    assert np.array_equal(e.cop_measured_in_world_m, held)
 
 
 def test_reset_starts_over_from_the_configured_feet(model: RobotModel) -> None:

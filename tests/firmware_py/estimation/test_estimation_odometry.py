@@ -79,7 +79,7 @@ def test_walks_two_steps_through_support_switches(models) -> None:
     model, truth_model = models
     odometry = LegOdometry(model, OdometryConfig())
     truth = Truth(truth_model)
-    contacts = FootContacts(ContactConfig())
+    contacts = FootContacts(ContactConfig(lift_off_cycles=1))  # lift-offs at once
     contacts.update(220.0, 220.0)
     update(odometry, truth, contacts)
     truth.place_on("left", odometry.anchor_in_world_m[LEFT])
@@ -125,7 +125,7 @@ def test_double_support_weights_the_feet_by_force_and_holds_without_contact(mode
     model, truth_model = models
     odometry = LegOdometry(model, OdometryConfig())
     truth = Truth(truth_model)
-    contacts = FootContacts(ContactConfig(on_force_n=50.0, off_force_n=25.0))
+    contacts = FootContacts(ContactConfig(on_force_n=50.0, off_force_n=25.0, lift_off_cycles=1))
     contacts.update(220.0, 220.0)
     update(odometry, truth, contacts)
     base = odometry.base_position_in_world_m.copy()
@@ -176,3 +176,35 @@ def test_relative_rates_are_the_kinematic_derivatives(models) -> None:
         - com_minus_imu(pin.integrate(truth_model.model, q, -v * h))
     ) / (2 * h)
     assert np.allclose(odometry.com_minus_imu_rate_m_s, numeric, atol=1e-7)
+
+
+def test_a_barely_loaded_foot_that_skids_does_not_move_the_base_when_it_takes_the_weight(
+    models,
+) -> None:
+    """Double support, the right foot barely loaded skids 5 mm (a landing): its anchor follows
+    the kinematics from the loaded left foot, so when the weight moves over to it the base
+    stays on the truth (with the anchor latched at touchdown it would jump by the skid)."""
+    model, truth_model = models
+    odometry = LegOdometry(model, OdometryConfig())
+    truth = Truth(truth_model)
+    contacts = FootContacts(ContactConfig(on_force_n=50.0, off_force_n=25.0))
+    contacts.update(220.0, 220.0)
+    update(odometry, truth, contacts)
+    truth.place_on("left", odometry.anchor_in_world_m[LEFT])
+    left_sole = truth.sole("left")
+    landed = odometry.anchor_in_world_m[RIGHT].copy()
+    contacts.update(425.0, 40.0)  # weights 400 : 15
+    truth.set_joint("right_hip_pitch", truth.joints[truth.names.index("right_hip_pitch")] - 0.008)
+    truth.place_on("left", left_sole)
+    skidded = truth.sole("right")
+    assert 0.004 < np.linalg.norm(skidded - landed) < 0.006
+    update(odometry, truth, contacts)  # the light foot pulls the mean by 15/415 of the skid
+    assert np.linalg.norm(odometry.base_position_in_world_m - truth.base) > 1e-4
+    for _ in range(6):
+        update(odometry, truth, contacts)
+    assert np.allclose(odometry.base_position_in_world_m, truth.base, atol=1e-9)
+    assert np.allclose(odometry.anchor_in_world_m[RIGHT], skidded, atol=1e-7)
+    assert np.allclose(odometry.anchor_in_world_m[LEFT], left_sole, atol=1e-12)
+    contacts.update(40.0, 425.0)  # the weight moves over to the right foot
+    update(odometry, truth, contacts)
+    assert np.allclose(odometry.base_position_in_world_m, truth.base, atol=1e-7)

@@ -28,10 +28,12 @@ from estimation_plant_harness import (
 )
 
 from firmware_py.estimation import StateEstimator
+from firmware_py.estimation.config import EstimatorConfig, LevelConfig
 from firmware_py.model import RobotModel
 from firmware_py.runtime.interfaces import Estimator
 from firmware_py.runtime.state import RobotState
 from sim_bus.plant import Plant
+from sim_bus.sensors.noise import ImuNoise
 
 SETTLE_S = 0.1  # the robot drops 0.2 mm onto its feet at spawn: compare from here on
 FOOT_COP_MIN_FORCE_N = 100.0
@@ -244,3 +246,45 @@ def test_steady_state_update_does_not_allocate(plant: Plant, model: RobotModel) 
         gc.unfreeze()
     print(f"\nallocated blocks growth: {small} over 200 updates, {large} over 2000")
     assert large < 50 and large <= small + 20
+
+
+def _tilt_error_deg(plant: Plant, estimator: StateEstimator) -> float:
+    """Angle between the estimated and the true pelvis up axes [deg]."""
+    _, truth = plant.base_pose()
+    estimate = estimator.odometry.q[3:7]  # (x, y, z, w)
+    ups = []
+    for x, y, z, w in (truth, estimate):
+        ups.append(np.array([2 * (x * z + y * w), 2 * (y * z - x * w), 1 - 2 * (x * x + y * y)]))
+    return math.degrees(math.acos(min(1.0, float(ups[0] @ ups[1]))))
+
+
+@pytest.mark.parametrize("level", [True, False], ids=["level-calibration", "no-calibration"])
+def test_an_accelerometer_bias_is_calibrated_away_while_standing(
+    plant: Plant, model: RobotModel, level: bool
+) -> None:
+    """A 0.1 m/s^2 horizontal accelerometer bias (2 sigma of the node's model) fakes a
+    0.58 deg tilt that no gyro + accelerometer filter can see; standing 1.5 s on the level
+    plant, the level calibration (0.5 s) finds it from the kinematics and the tilt error is
+    then under 0.05 deg, where without it stays near the faked tilt."""
+    plant.reset()
+    # The stance soles' tilt correction off: the calibration alone.
+    config = EstimatorConfig(level=LevelConfig(enabled=level, stance_tilt_gain_per_s=0.0))
+    estimator = StateEstimator(model, config=config)
+    controller, state = StandingController(plant), RobotState.create()
+    quiet = ImuNoise(angular_velocity_bias_std_rad_s=0.0, specific_force_bias_std_m_s2=0.0)
+    noise = SensorNoise(seed=7, imu=quiet)
+    noise.accel.bias[:] = (0.07, -0.07, 0.0)
+    faked = bias_tilt_deg(noise)
+    assert faked == pytest.approx(0.58, abs=0.01)
+    for _ in range(round(1.5 / DT_S)):
+        cycle(plant, controller, estimator, state, noise)
+    error = _tilt_error_deg(plant, estimator)
+    print(f"\naccelerometer bias {noise.accel.bias} (tilt {faked:.2f} deg): level "
+          f"calibration {'on' if level else 'off'}, tilt error {error:.3f} deg, bias learnt "
+          f"{estimator.level.bias_m_s2}")
+    if level:
+        assert estimator.level.done
+        assert np.allclose(estimator.level.bias_m_s2[:2], noise.accel.bias[:2], atol=0.01)
+        assert error < 0.05
+    else:
+        assert error > 0.7 * faked

@@ -8,7 +8,10 @@ import numpy as np
 import pytest
 
 from firmware_py.model import RobotModel
+from firmware_py.walking.config import WalkingConfig
+from firmware_py.walking.controller import WalkingController
 from firmware_py.walking.ik import LegGeometry, LegIk
+from firmware_py.walking.planner import WalkingPlanner
 
 SIDES = ("right", "left")
 
@@ -117,3 +120,18 @@ def test_clamped_target_keeps_the_direction_of_the_hip_ankle_line() -> None:
     reached = (ankle - hip) / np.linalg.norm(ankle - hip)
     assert np.allclose(reached, direction, atol=1e-9)
     assert math.isclose(np.linalg.norm(ankle - hip), geometry.max_reach_m, rel_tol=1e-9)
+
+
+def test_the_walking_controller_bends_the_knee_at_least_knee_min(model: RobotModel) -> None:
+    """WalkingConfig.knee_min_rad reaches the controller's IK: a target just out of reach
+    gets the configured knee bend, the leg a few mm shorter (2 l cos(k/2))."""
+    controller = WalkingController(WalkingPlanner(WalkingConfig(knee_min_rad=0.3)), model)
+    for ik in controller.leg_ik:
+        g = ik.geometry
+        assert g.knee_min_rad == 0.3
+        assert g.thigh_length_m == g.shank_length_m == pytest.approx(0.30)
+        assert g.max_reach_m == pytest.approx(2 * 0.30 * math.cos(0.15))
+        out = np.zeros(6)
+        ik.solve(np.array([0.0, 0.0, 0.76]), np.eye(3), np.array([0.0, -0.08, 0.0]), np.eye(3),
+                 out)
+        assert out[3] == pytest.approx(0.3)
