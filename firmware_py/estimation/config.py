@@ -246,6 +246,10 @@ class PushConfig:
     - ``external_force_contact_holdoff_s``: the force's cycles count only this long [s] after
       a foot touched down or lifted off (impacts between the samples: the sampled F/T forces
       and IMU acceleration disagree for a few cycles); 0: always.
+    - ``dcm_criteria``: use the DCM error and rate criteria (False: the force alone, for the
+      walking robot: its own tracking errors keep the DCM a few centimetres off the plan and
+      its rate off the LIP's, which made false detections every few steps, and each one's
+      refractory time could hide a real push).
     - ``rearm_fraction``: after a detection every criterion must fall below this fraction of
       its threshold before the next push can be detected (one count per excursion).
     - ``refractory_s``: and at least this long after the last detection [s].
@@ -259,6 +263,7 @@ class PushConfig:
     external_force_threshold_n: float = 35.0
     external_force_confirm_cycles: int = 4
     external_force_contact_holdoff_s: float = 0.02
+    dcm_criteria: bool = True
     rearm_fraction: float = 0.5
     refractory_s: float = 0.3
     warmup_s: float = 0.5

@@ -12,7 +12,8 @@ Three criteria, each against its own threshold:
   one that works on the walking robot, whose own motion keeps the DCM off the LIP's
   prediction by more than a push moves it.
 
-A push is detected when the error exceeds its threshold, or the rate has exceeded its own for
+A push is detected (the DCM criteria only with ``dcm_criteria``) when the error exceeds its
+threshold, or the rate has exceeded its own for
 ``rate_confirm_cycles`` cycles in a row (a foot slapping down makes the measured CoP and the
 IMU spike for a single cycle; a push lasts), or the force its own for
 ``external_force_confirm_cycles`` in a row (counted only ``external_force_contact_holdoff_s``
@@ -126,8 +127,8 @@ class PushDetector:
         self.dcm_error_m = error_m
         self.dcm_rate_m_s = rate_m_s
         self.external_force_n = external_force_n
-        error_ratio = error_m / c.dcm_error_threshold_m
-        rate_ratio = rate_m_s / c.dcm_rate_threshold_m_s
+        error_ratio = error_m / c.dcm_error_threshold_m if c.dcm_criteria else 0.0
+        rate_ratio = rate_m_s / c.dcm_rate_threshold_m_s if c.dcm_criteria else 0.0
         force_ratio = (
             external_force_n / c.external_force_threshold_n if c.external_force_enabled else 0.0
         )

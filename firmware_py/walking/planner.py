@@ -19,8 +19,11 @@ Every call (the executive's 10 Hz slot, and at once on a detected push, ``replan
    keeps the nominal plan: touchdown after ``T_ss``, the reference end-of-step DCM, which the
    controller tracks with eq. 5 (the baseline);
 3. ``plan_out`` gets the remaining step time, the CoP target (the eq. 5 CoP for that plan now,
-   which right after a solve is the solver's CoP), the DCM target (end of single support, or
-   the reference DCM now outside single support), the support phase, the step index and the
+   which right after a solve is the solver's CoP), the DCM desired now (in single support the
+   DCM the stance centre ``u`` carries to the plan's end-of-step DCM ``xi_T`` at its
+   touchdown, ``u + (xi_T - u) e^(-omega r)`` with ``r`` the remaining time, so that the push
+   detector compares the measured DCM with where it should be, not with where the step ends;
+   outside single support the reference DCM now), the support phase, the step index and the
    next foothold.
 
 Every 200 Hz cycle the controller applies the plan with the same eq. 5 law
@@ -30,6 +33,7 @@ Every 200 Hz cycle the controller applies the plan with the same eq. 5 law
 from __future__ import annotations
 
 import dataclasses
+import math
 
 from firmware_py.lip.footsteps import make_footstep_plan
 from firmware_py.lip.reference import Phase, PhaseKind, make_dcm_reference, sample_phase
@@ -143,8 +147,11 @@ class WalkingPlanner:
                                      self.walk_config, self.config.ds_horizon_s)
         plan_out.cop_desired_in_world_m[0], plan_out.cop_desired_in_world_m[1] = cop
         if phase.kind is PhaseKind.SINGLE and schedule.step_plan is not None:
-            target = schedule.step_plan.dcm_target_in_world
+            end = schedule.step_plan.dcm_target_in_world
             remaining = schedule.step_plan.touchdown_time_s - now
+            u = phase.cop_nominal
+            decay = math.exp(-self.config.omega * max(remaining, 0.0))
+            target = (u[0] + (end[0] - u[0]) * decay, u[1] + (end[1] - u[1]) * decay)
         else:
             target, _, _ = sample_phase(phase, elapsed, self.config.omega)
             remaining = 0.0 if phase.kind is PhaseKind.REST else (

@@ -4,10 +4,11 @@ its brick (sole centre within 2 cm of the brick's), no fall, in both timing mode
 forward at mid single support of step 3 survived with optimized timing by a shorter step, a
 backward pull by a longer one.
 
-They are expected to fail (strict: they report when they start passing) until the whole stack
-lands as precisely as the direct harness. Seed 0 now walks all 11 steps with optimized timing
-(seeds 0-4: 5 of 5) but lands up to 31 mm off a brick; fixed timing falls after 9 (2 of 5
-seeds walk); the forward push at step 3 ends in a lateral fall (hip roll at its limit).
+Those still out of reach are marked expected to fail (strict: they report when they start
+passing). Optimized timing walks all 11 steps on seeds 0-4 (seed 2 trips a hip roll limit at
+rest after the 11th) and lands within 2 cm on seeds 0, 1 and 3 (22 and 31 mm on seeds 4 and
+2); fixed timing walks 11 steps on seeds 2 and 3 and falls after 8-10 on the others (a knee,
+an ankle or a hip roll at its limit: lateral balance, landings 3-4 cm off late in the walk).
 """
 
 from __future__ import annotations
@@ -21,11 +22,10 @@ from firmware_py.lipsim.config import Push, Timing
 from tools.sim_walk.config import SimWalkConfig
 from tools.sim_walk.run import run_sim_walk
 
-NOT_YET = pytest.mark.xfail(
+FIXED_NOT_YET = pytest.mark.xfail(
     strict=True,
-    reason="seed 0: optimized timing walks 11 steps but lands up to 31 mm off a brick (2 cm "
-    "allowed); fixed timing falls after 9 steps; a 100 N forward push at step 3 ends in a "
-    "lateral fall (hip roll limit); see the module docstring",
+    reason="fixed timing falls after 9 steps on seed 0 (right ankle pitch at its limit; the "
+    "8th and 9th landings 22 and 103 mm off); see the module docstring",
 )
 LANDING_TOLERANCE_M = 0.02
 
@@ -37,8 +37,9 @@ def walk(timing: Timing, *pushes: Push):
 
 
 @pytest.mark.slow
-@NOT_YET
-@pytest.mark.parametrize("timing", [Timing.FIXED, Timing.OPTIMIZED])
+@pytest.mark.parametrize(
+    "timing", [pytest.param(Timing.FIXED, marks=FIXED_NOT_YET), Timing.OPTIMIZED]
+)
 def test_eleven_steps_on_the_bricks_through_the_whole_stack(timing: Timing) -> None:
     r = walk(timing)
     assert not r.fell, r.fall_reason
@@ -47,7 +48,6 @@ def test_eleven_steps_on_the_bricks_through_the_whole_stack(timing: Timing) -> N
 
 
 @pytest.mark.slow
-@NOT_YET
 def test_a_forward_push_at_step_3_shortens_that_step_a_backward_pull_lengthens_it() -> None:
     plain = walk(Timing.OPTIMIZED)
     pushed = walk(Timing.OPTIMIZED, Push(100.0, 0.0, 0.1, step=3, phase=0.5))

@@ -35,7 +35,7 @@ import numpy as np
 from firmware_py.app import AppConfig, Stages
 from firmware_py.app.standing_plan import StandingPlanner
 from firmware_py.estimation import StateEstimator
-from firmware_py.estimation.config import EstimatorConfig, OdometryConfig
+from firmware_py.estimation.config import EstimatorConfig, OdometryConfig, PushConfig
 from firmware_py.runtime.state import JointCommand, PlanState, RobotState
 from firmware_py.walking.config import WalkingConfig
 from firmware_py.walking.controller import StandingController, WalkingController
@@ -119,8 +119,10 @@ class WalkingStages:
 
 
 def estimator_config(support_height_m: float) -> EstimatorConfig:
-    """The estimator's defaults with the start-up feet at ``support_height_m`` [m]."""
-    return EstimatorConfig(odometry=OdometryConfig(ground_height_m=support_height_m))
+    """The estimator's defaults with the start-up feet at ``support_height_m`` [m], and push
+    detection by the external force alone (``PushConfig.dcm_criteria`` off: walking)."""
+    return EstimatorConfig(odometry=OdometryConfig(ground_height_m=support_height_m),
+                           push=PushConfig(dcm_criteria=False))
 
 
 class WalkingStageFactory:

@@ -82,3 +82,18 @@ def test_config_validation_names_the_field() -> None:
         PushConfig(dcm_error_threshold_m=0.0)
     with pytest.raises(EstimatorConfigError, match=r"EstimatorConfig.lip_com_height_m"):
         EstimatorConfig(lip_com_height_m=math.inf)
+
+
+def test_without_the_dcm_criteria_only_the_force_detects() -> None:
+    """Walking: DCM errors and rates far past their thresholds detect nothing; a force above
+    its threshold for the confirm cycles still does."""
+    config = PushConfig(dcm_criteria=False, refractory_s=0.3, warmup_s=0.5)
+    detector, estimate = PushDetector(config), EstimateState()
+    for k in range(200):
+        assert not detector.update(0.2, 2.0, k * 5_000_000, DT, estimate, 0.0)
+    hits = []
+    for k in range(200, 220):
+        if detector.update(0.2, 2.0, k * 5_000_000, DT, estimate, 100.0):
+            hits.append(k)
+    assert hits == [200 + config.external_force_confirm_cycles - 1]
+    assert estimate.push_count == 1

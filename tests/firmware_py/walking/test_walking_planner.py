@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from firmware_py.lip import PhaseKind
@@ -62,7 +64,12 @@ def test_optimized_planner_re_times_a_disturbed_step(offset_m: float, shorter: b
     assert out.support_phase is SupportPhase.LEFT and out.step_index == 1
     assert tuple(out.next_foothold_in_world_m) == (0.15, -0.08)
     assert out.step_timing_optimised
-    assert tuple(out.dcm_desired_in_world_m) == planner.schedule.step_plan.dcm_target_in_world
+    # The DCM desired now: the one the stance centre carries to the end-of-step DCM in time.
+    end = planner.schedule.step_plan.dcm_target_in_world
+    u = planner.schedule.phase.cop_nominal
+    decay = math.exp(-planner.config.omega * (touchdown - now))
+    assert tuple(out.dcm_desired_in_world_m) == pytest.approx(
+        (u[0] + (end[0] - u[0]) * decay, u[1] + (end[1] - u[1]) * decay), abs=1e-12)
 
 
 def test_on_plan_the_optimized_planner_keeps_the_nominal_timing() -> None:
