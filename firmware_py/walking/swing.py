@@ -26,7 +26,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from firmware_py.walking.config import SwingConfig
 
@@ -103,12 +102,63 @@ def _cubic(c: tuple[float, ...], t: float) -> tuple[float, float, float]:
     )
 
 
+def clamped_spline_inverse(segments: int) -> np.ndarray:
+    """Inverse of the clamped cubic spline's second-derivative system on ``segments`` uniform
+    pieces of [0, 1] (zero end slopes): ``M = inverse @ r`` with ``r`` from
+    :func:`clamped_spline_rhs`. Constant for the path: computed once."""
+    h = 1.0 / segments
+    n = segments + 1
+    a = np.zeros((n, n))
+    a[0, 0], a[0, 1] = 2.0 * h, h
+    a[-1, -2], a[-1, -1] = h, 2.0 * h
+    for i in range(1, n - 1):
+        a[i, i - 1], a[i, i], a[i, i + 1] = h, 4.0 * h, h
+    return np.linalg.inv(a)
+
+
+def clamped_spline_coefficients(points: np.ndarray, inverse: np.ndarray, rhs: np.ndarray,
+                                second: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """The C2 cubic spline through ``points`` (n x 3) at uniform knots of [0, 1] with zero
+    slopes at both ends: per segment ``p(u) = c0 u^3 + c1 u^2 + c2 u + c3``, ``u`` the offset
+    from the segment's knot, into ``out`` (4 x n-1 x 3; scipy ``CubicSpline(...,
+    bc_type="clamped").c``'s layout). ``rhs`` and ``second`` are n x 3 scratch arrays."""
+    n = points.shape[0]
+    h = 1.0 / (n - 1)
+    k = 6.0 / h
+    np.subtract(points[1], points[0], out=rhs[0])
+    rhs[0] *= k
+    np.subtract(points[n - 2], points[n - 1], out=rhs[n - 1])
+    rhs[n - 1] *= k
+    for i in range(1, n - 1):
+        np.add(points[i + 1], points[i - 1], out=rhs[i])
+        rhs[i] -= points[i]
+        rhs[i] -= points[i]
+        rhs[i] *= k
+    np.matmul(inverse, rhs, out=second)
+    for i in range(n - 1):
+        m0, m1 = second[i], second[i + 1]
+        np.subtract(m1, m0, out=out[0, i])
+        out[0, i] /= 6.0 * h
+        np.multiply(m0, 0.5, out=out[1, i])
+        np.subtract(points[i + 1], points[i], out=out[2, i])
+        out[2, i] /= h
+        for axis in range(3):
+            out[2, i, axis] -= h * (2.0 * float(m0[axis]) + float(m1[axis])) / 6.0
+        np.copyto(out[3, i], points[i])
+    return out
+
+
 class SwingTrajectory:
     """One swing at a time: :meth:`start` at lift-off, :meth:`retime`, :meth:`evaluate`."""
 
     def __init__(self, config: SwingConfig) -> None:
         self.config = config
         self.coefficients = np.zeros((4, SEGMENTS, 3))  # scipy's CubicSpline.c layout
+        # The path's spline is solved into these at every lift-off (nothing allocated).
+        self._inverse = clamped_spline_inverse(SEGMENTS)
+        self._points = np.zeros((SEGMENTS + 1, 3))
+        self._rhs = np.zeros((SEGMENTS + 1, 3))
+        self._second = np.zeros((SEGMENTS + 1, 3))
         self.start_position = np.zeros(3)
         self.end_position = np.zeros(3)
         self.start_time_s = 0.0
@@ -125,14 +175,15 @@ class SwingTrajectory:
         np.copyto(self.start_position, start_position_m)
         np.copyto(self.end_position, end_position_m)
         top = max(float(start_position_m[2]), float(end_position_m[2])) + self.config.height_m
-        points = np.empty((SEGMENTS + 1, 3))
+        points = self._points
         for i, (progress, height) in enumerate(zip(VIA_PROGRESS, VIA_HEIGHT, strict=True)):
-            points[i, 0:2] = start_position_m[0:2] + progress * (
-                end_position_m[0:2] - start_position_m[0:2])
-            base = start_position_m[2] if progress < 0.5 else end_position_m[2]
+            for axis in (0, 1):
+                a, b = float(start_position_m[axis]), float(end_position_m[axis])
+                points[i, axis] = a + progress * (b - a)
+            base = float(start_position_m[2] if progress < 0.5 else end_position_m[2])
             points[i, 2] = base + height * (top - base)
-        knots = np.linspace(0.0, 1.0, SEGMENTS + 1)
-        np.copyto(self.coefficients, CubicSpline(knots, points, bc_type="clamped").c)
+        clamped_spline_coefficients(points, self._inverse, self._rhs, self._second,
+                                    self.coefficients)
         self.start_time_s = start_time_s
         self._law(start_time_s, end_time_s, 0.0, 0.0, 0.0)
 

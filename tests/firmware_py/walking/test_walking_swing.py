@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy.interpolate import CubicSpline
 
 from firmware_py.walking.config import SwingConfig
 from firmware_py.walking.swing import (
@@ -11,6 +12,8 @@ from firmware_py.walking.swing import (
     VIA_HEIGHT,
     VIA_PROGRESS,
     SwingTrajectory,
+    clamped_spline_coefficients,
+    clamped_spline_inverse,
     two_piece_cubic,
 )
 
@@ -132,3 +135,17 @@ def test_late_touchdown_presses_the_target_down_to_the_limit() -> None:
     assert p[0, 2] == pytest.approx(0.05 - 0.01) and v[0, 2] == pytest.approx(-0.2)
     assert p[1, 2] == pytest.approx(0.03) and v[1, 2] == 0.0
     assert np.allclose(p[:, 0:2], END[0:2])
+
+
+def test_the_preallocated_clamped_spline_is_scipys() -> None:
+    """The path's spline, solved into preallocated arrays at every lift-off, equals scipy's
+    CubicSpline(bc_type="clamped") coefficients (which it replaced: scipy allocated, and
+    grew its type caches, at every step)."""
+    rng = np.random.default_rng(5)
+    inverse = clamped_spline_inverse(8)
+    for _ in range(5):
+        points = rng.normal(size=(9, 3))
+        out = np.zeros((4, 8, 3))
+        clamped_spline_coefficients(points, inverse, np.zeros((9, 3)), np.zeros((9, 3)), out)
+        reference = CubicSpline(np.linspace(0.0, 1.0, 9), points, bc_type="clamped").c
+        assert np.allclose(out, reference, rtol=0.0, atol=1e-11)
