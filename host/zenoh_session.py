@@ -14,13 +14,12 @@ wildcard, multicast and broadcast addresses and non-TCP protocols are always ref
 
 from __future__ import annotations
 
-import ipaddress
 import json
-import re
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from host.errors import EndpointError, SessionError
+from protocol.telemetry import keys
 
 if TYPE_CHECKING:
     import zenoh
@@ -32,14 +31,13 @@ DEFAULT_ENDPOINT = f"tcp/127.0.0.1:{DEFAULT_PORT}"
 CONNECT_RETRY = {"period_init_ms": 250, "period_max_ms": 1000, "period_increase_factor": 2}
 """Background reconnection of ``connect`` endpoints: first retry after 0.25 s, then up to 1 s."""
 
-_ROBOT_NAME = re.compile(r"[A-Za-z0-9_\-]+")
-
-
 def telemetry_key(robot: str) -> str:
-    """``strider/<robot>/telemetry``: the key of the telemetry records."""
-    if not _ROBOT_NAME.fullmatch(robot):
-        raise EndpointError(f"robot name {robot!r}: use letters, digits, '_' and '-' only")
-    return f"strider/{robot}/telemetry"
+    """``strider/<robot>/telemetry``: the key of the telemetry records
+    (:func:`protocol.telemetry.keys.telemetry_key`)."""
+    try:
+        return keys.telemetry_key(robot)
+    except keys.TelemetryNameError as exc:
+        raise EndpointError(str(exc)) from exc
 
 
 def schema_key(robot: str) -> str:
@@ -50,34 +48,13 @@ def schema_key(robot: str) -> str:
 def parse_endpoint(value: str) -> str:
     """``tcp/A.B.C.D:PORT`` from ``tcp/HOST:PORT``, ``HOST:PORT`` or ``PORT`` (host 127.0.0.1).
 
-    HOST must be a unicast IPv4 address (loopback by default, a robot's address when given);
+    HOST must be a unicast IPv4 address (:func:`protocol.telemetry.keys.parse_endpoint`);
     anything else raises :class:`EndpointError` naming the value.
     """
-    text = value.strip()
-    if text.startswith("tcp/"):
-        text = text[4:]
-    elif "/" in text:
-        raise EndpointError(f"zenoh endpoint {value!r}: only tcp/ endpoints are allowed")
-    host, sep, port_text = text.rpartition(":")
-    if not sep:
-        host, port_text = "127.0.0.1", text
     try:
-        address = ipaddress.IPv4Address(host)
-        port = int(port_text)
-    except ValueError as exc:
-        raise EndpointError(
-            f"zenoh endpoint {value!r}: expected tcp/<IPv4 address>:<port> ({exc})"
-        ) from exc
-    if address.is_unspecified or address.is_multicast or address == ipaddress.IPv4Address(
-        "255.255.255.255"
-    ):
-        raise EndpointError(
-            f"zenoh endpoint {value!r}: {address} is not a unicast address "
-            "(wildcard, multicast and broadcast are never used)"
-        )
-    if not 1 <= port <= 65535:
-        raise EndpointError(f"zenoh endpoint {value!r}: port {port} outside 1..65535")
-    return f"tcp/{address}:{port}"
+        return keys.parse_endpoint(value)
+    except keys.TelemetryNameError as exc:
+        raise EndpointError(str(exc)) from exc
 
 
 def session_settings(

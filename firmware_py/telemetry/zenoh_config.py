@@ -12,62 +12,40 @@ exposed on an interface nobody named.
 
 from __future__ import annotations
 
-import ipaddress
 import json
-import re
 from collections.abc import Sequence
 from typing import TYPE_CHECKING
 
 from firmware_py.telemetry.errors import TelemetryError
+from protocol.telemetry import keys
 
 if TYPE_CHECKING:
     import zenoh
 
-_ROBOT_NAME = re.compile(r"[A-Za-z0-9_\-]+")
-_BROADCAST = ipaddress.IPv4Address("255.255.255.255")
-
-
 def telemetry_key(robot: str) -> str:
-    """``strider/<robot>/telemetry``: the key of the telemetry records."""
-    if not _ROBOT_NAME.fullmatch(robot):
-        raise TelemetryError(f"robot name {robot!r}: use letters, digits, '_' and '-' only")
-    return f"strider/{robot}/telemetry"
+    """``strider/<robot>/telemetry``: the key of the telemetry records
+    (:func:`protocol.telemetry.keys.telemetry_key`)."""
+    try:
+        return keys.telemetry_key(robot)
+    except keys.TelemetryNameError as exc:
+        raise TelemetryError(str(exc)) from exc
 
 
 def schema_key(robot: str) -> str:
-    """``strider/<robot>/telemetry/schema``: queryable answering the schema description."""
+    """``strider/<robot>/telemetry/schema``: the queryable answering the schema description."""
     return telemetry_key(robot) + "/schema"
 
 
 def telemetry_endpoint(value: str) -> str:
-    """``tcp/A.B.C.D:port`` from ``tcp/HOST:PORT``, ``HOST:PORT`` or ``PORT`` (host 127.0.0.1).
+    """``tcp/A.B.C.D:PORT`` from ``tcp/HOST:PORT``, ``HOST:PORT`` or ``PORT`` (host 127.0.0.1).
 
-    HOST must be a unicast IPv4 address; raises :class:`TelemetryError` naming the value for a
-    wildcard, multicast or broadcast address, a host name, or another protocol.
+    HOST must be a unicast IPv4 address (:func:`protocol.telemetry.keys.parse_endpoint`);
+    anything else raises :class:`TelemetryError` naming the value.
     """
-    text = value.strip()
-    if text.startswith("tcp/"):
-        text = text[4:]
-    elif "/" in text:
-        raise TelemetryError(f"zenoh endpoint {value!r}: only tcp/ endpoints are allowed")
-    host, sep, port_text = text.rpartition(":")
-    if not sep:
-        host, port_text = "127.0.0.1", text
     try:
-        address = ipaddress.IPv4Address(host)
-        port = int(port_text)
-    except ValueError as exc:
-        raise TelemetryError(
-            f"zenoh endpoint {value!r}: expected tcp/<IPv4 address>:<port> ({exc})"
-        ) from exc
-    if address.is_unspecified or address.is_multicast or address == _BROADCAST:
-        raise TelemetryError(
-            f"zenoh endpoint {value!r}: {address} is not a unicast address "
-            "(wildcard, multicast and broadcast are never used)"
-        )
-    if not 1 <= port <= 65535:
-        raise TelemetryError(f"zenoh endpoint {value!r}: port {port} outside 1..65535")
-    return f"tcp/{address}:{port}"
+        return keys.parse_endpoint(value)
+    except keys.TelemetryNameError as exc:
+        raise TelemetryError(str(exc)) from exc
 
 
 def zenoh_settings(listen: Sequence[str] = (), connect: Sequence[str] = ()) -> dict[str, object]:
