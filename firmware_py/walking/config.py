@@ -72,6 +72,10 @@ class SwingConfig:
     Attributes:
         height_m: apex of the sole above the higher of lift-off and touchdown [m]; 0.05-0.08
             clears the 0.05 m bricks' edges with margin.
+        landing_clearance_m: the path ends this far above the brick top [m]; from there the
+            press (below) lowers the sole at ``press_speed_m_s`` until the F/T sees contact. A
+            few millimetres absorb a support height known only to the estimate's accuracy:
+            otherwise the sole meets the brick while the path is still descending.
         press_m: after the planned touchdown, while contact is not yet confirmed, the target
             sinks below the brick top at ``press_speed_m_s`` down to this depth [m].
         press_speed_m_s: that sinking speed [m/s].
@@ -86,6 +90,7 @@ class SwingConfig:
     """
 
     height_m: float = 0.06
+    landing_clearance_m: float = 0.0
     press_m: float = 0.02
     press_speed_m_s: float = 0.2
     junction_fraction: float = 0.1

@@ -68,7 +68,7 @@ class FeetTargets:
         if self._swing_step != phase.step:
             _, land = schedule.swing_footholds()
             end = np.array([land.center_in_world[0], land.center_in_world[1],
-                            self.support_height_m])
+                            self.support_height_m + self.swing.config.landing_clearance_m])
             self.swing.start(schedule.phase_start_s, touchdown, self.stance_m[side], end)
             self._swing_step, self._swing_version = phase.step, schedule.plan_version
             self.swing_side = side

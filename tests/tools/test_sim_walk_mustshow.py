@@ -4,11 +4,9 @@ its brick (sole centre within 2 cm of the brick's), no fall, in both timing mode
 forward at mid single support of step 3 survived with optimized timing by a shorter step, a
 backward pull by a longer one.
 
-Those still out of reach are marked expected to fail (strict: they report when they start
-passing). Optimized timing walks all 11 steps on seeds 0-4 (seed 2 trips a hip roll limit at
-rest after the 11th) and lands within 2 cm on seeds 0, 1 and 3 (22 and 31 mm on seeds 4 and
-2); fixed timing walks 11 steps on seeds 2 and 3 and falls after 8-10 on the others (a knee,
-an ankle or a hip roll at its limit: lateral balance, landings 3-4 cm off late in the walk).
+On seeds 0-4 (the walk's default configuration, `tools.sim_walk.stages`): both timing modes walk
+all 11 steps on every seed; landings are within 2 cm on 4 of 5 seeds in each mode (optimized
+seed 2: 21 mm, fixed seed 4: 26 mm, on the last steps). These tests run seed 0.
 """
 
 from __future__ import annotations
@@ -22,11 +20,6 @@ from firmware_py.lipsim.config import Push, Timing
 from tools.sim_walk.config import SimWalkConfig
 from tools.sim_walk.run import run_sim_walk
 
-FIXED_NOT_YET = pytest.mark.xfail(
-    strict=True,
-    reason="fixed timing falls after 9 steps on seed 0 (right ankle pitch at its limit; the "
-    "8th and 9th landings 22 and 103 mm off); see the module docstring",
-)
 LANDING_TOLERANCE_M = 0.02
 
 
@@ -37,9 +30,7 @@ def walk(timing: Timing, *pushes: Push):
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "timing", [pytest.param(Timing.FIXED, marks=FIXED_NOT_YET), Timing.OPTIMIZED]
-)
+@pytest.mark.parametrize("timing", [Timing.FIXED, Timing.OPTIMIZED])
 def test_eleven_steps_on_the_bricks_through_the_whole_stack(timing: Timing) -> None:
     r = walk(timing)
     assert not r.fell, r.fall_reason

@@ -43,6 +43,11 @@ from firmware_py.walking.planner import WalkingPlanner
 from protocol.robot import RobotDescription
 from tools.harness.plant_model import plant_matched_model
 
+#: The swing path's end above the brick in the whole stack [m] (SwingConfig): seeds 0-4 walk
+#: 11 steps in both timing modes with it (without it fixed timing fell on 3 of 5), landings
+#: within 2 cm on 4 of 5 in each mode.
+LANDING_CLEARANCE_M = 0.005
+
 
 @dataclass
 class WalkSwitch:
@@ -130,9 +135,10 @@ class WalkingStageFactory:
 
     def __init__(self, walking: WalkingConfig, support_height_m: float, capacity: int) -> None:
         # The swing leg's IK from the upright reference pelvis (not the estimator's attitude,
-        # whose few tenths of a degree of bias would tilt every landing).
-        self.walking = dataclasses.replace(
-            walking, swing=dataclasses.replace(walking.swing, measured_pelvis=False))
+        # whose few tenths of a degree of bias would tilt every landing), and the swing path
+        # ending 5 mm above the brick (the estimate's height drifts by a few mm over the walk).
+        self.walking = dataclasses.replace(walking, swing=dataclasses.replace(
+            walking.swing, measured_pelvis=False, landing_clearance_m=LANDING_CLEARANCE_M))
         self.support_height_m = support_height_m
         self.capacity = capacity
         self.built: WalkingStages | None = None
