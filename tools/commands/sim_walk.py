@@ -8,7 +8,10 @@ import sys
 from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # for annotations only: the top level imports the standard library alone
+    from typing import TextIO
+
     from tools.sim_walk.config import SimWalkConfig
+    from tools.sim_walk.run import WalkRun
 
 NAME = ("sim", "walk")
 HELP = (
@@ -24,6 +27,7 @@ the walk command (the controller settles 0.5 s in double support first); sK:P fr
 the controller's gait schedule entered step K's single support, plus P x the nominal 0.6 s.
 A fall: pelvis below 0.6 z_c, trunk tilt past 45 deg, a link other than a foot on the terrain,
 or the runtime leaving WALK by itself (a safety fault such as FALL or JOINT_LIMIT).
+--publish also puts every record on Zenoh (strider record / monitor on the same endpoint).
 --out DIR writes walk.mcap (read it with strider plot), summary.json and the figures
 top_view.png (footholds, CoM, DCM, CoP, pushes), dcm_cop_time.png, step_durations.png,
 joint_currents.png, cycle_timing.png.
@@ -43,6 +47,15 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="write the recording, summary.json and the figures into DIR")
+    parser.add_argument("--publish", action="store_true",
+                        help="also publish the telemetry on Zenoh while walking (nothing "
+                        "dropped: strider record / monitor on the same endpoint)")
+    parser.add_argument("--zenoh-listen", action="append", metavar="ENDPOINT", default=None,
+                        help="with --publish: listen here (default tcp/127.0.0.1:7447)")
+    parser.add_argument("--zenoh-connect", action="append", metavar="ENDPOINT", default=[],
+                        help="with --publish: connect here (repeatable)")
+    parser.add_argument("--wait", type=float, default=10.0, metavar="S",
+                        help="with --publish: wait this long for a subscriber first (default 10)")
 
 
 def walk_config(timing: str, pushes: list[str], steps: int, seed: int) -> SimWalkConfig:
@@ -77,7 +90,7 @@ def run(args: argparse.Namespace) -> int:
     config = walk_config(args.timing, args.push, args.steps, args.seed)
     human = sys.stderr if args.json else sys.stdout
     with c_stdout_to_stderr():
-        walk = run_sim_walk(config)
+        walk = _published_walk(config, args, human) if args.publish else run_sim_walk(config)
         paths = write_outputs(walk, config, args.out) if args.out is not None else []
     print(walk.result.text(), file=human)
     for path in paths:
@@ -85,3 +98,23 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(walk.result.as_json()))
     return 0
+
+
+def _published_walk(config: SimWalkConfig, args: argparse.Namespace, human: TextIO) -> WalkRun:
+    """The walk with its records also on Zenoh (``--publish``)."""
+    from host.zenoh_session import DEFAULT_ENDPOINT
+    from protocol.telemetry.schema import TelemetrySchema
+    from tools.sim_walk.live import LivePublisher
+    from tools.sim_walk.run import run_sim_walk
+
+    listen = tuple(args.zenoh_listen) if args.zenoh_listen else (DEFAULT_ENDPOINT,)
+    if args.zenoh_connect and not args.zenoh_listen:
+        listen = ()
+    with LivePublisher(TelemetrySchema(), listen, tuple(args.zenoh_connect),
+                       wait_subscriber_s=args.wait) as live:
+        print(f"publishing on {live.where}"
+              + ("" if live.subscriber_matched else f" (no subscriber after {args.wait:g} s)"),
+              file=human, flush=True)
+        walk = run_sim_walk(config, live=live)
+    print(f"published {live.published} records", file=human)
+    return walk

@@ -16,7 +16,8 @@ buses, acts as the operator and the experimenter, never as part of the controlle
   support: at that instant plus P times the nominal single support (as the direct harness and
   the LIP walker do);
 - the referee (:class:`~tools.sim_walk.referee.Referee`) judges the cycle that just ran;
-- the recorder: every telemetry record drained from the ring (raw bytes, in order), the wall
+- the recorder: every telemetry record drained from the ring (raw bytes, in order; also put on
+  Zenoh when a :class:`~tools.sim_walk.live.LivePublisher` is attached), the wall
   time of the runtime's part and of the simulator's part of each cycle, and the wire time each
   chain used (:class:`~tools.sim_walk.wire.MeteredTransport`).
 
@@ -36,6 +37,7 @@ from firmware_py.lipsim.config import Push
 from protocol.telemetry.codes import RuntimeState, SafetyEvent
 from sim_bus.robot import RobotSim
 from tools.sim_walk.config import SimWalkConfig
+from tools.sim_walk.live import LivePublisher
 from tools.sim_walk.referee import STOP_AFTER, Referee
 from tools.sim_walk.stages import WalkingStageFactory, WalkingStages
 from tools.sim_walk.wire import MeteredTransport
@@ -70,6 +72,8 @@ class WalkGlue:
         #: Called with the glue and the index of every cycle about to run (a benchmark's
         #: sampling).
         self.on_cycle: Callable[[WalkGlue, int], None] | None = None
+        #: Also publishes every drained record (``strider sim walk --publish``).
+        self.live: LivePublisher | None = None
 
     def attach(self, app: Application) -> None:
         self.app = app
@@ -91,7 +95,10 @@ class WalkGlue:
             return
         ring = self.app.records.ring
         while ring.pop_into(self._buffer):
-            self.records.append(bytes(self._buffer))
+            record = bytes(self._buffer)
+            self.records.append(record)
+            if self.live is not None:
+                self.live.put(record)
 
     def advance(self, dt_ns: int) -> None:
         """The backend's advance: the world steps ``dt_ns`` [ns], then the glue acts."""

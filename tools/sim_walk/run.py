@@ -37,6 +37,7 @@ from protocol.telemetry.schema import TelemetrySchema
 from sim_bus.robot import RobotSim
 from tools.sim_walk.config import SimWalkConfig, walk_terrain
 from tools.sim_walk.glue import WalkGlue
+from tools.sim_walk.live import LivePublisher
 from tools.sim_walk.result import WalkResult, make_result
 from tools.sim_walk.stages import WalkingStageFactory
 from tools.sim_walk.wire import MeteredTransport
@@ -89,8 +90,10 @@ def app_config(config: SimWalkConfig, description: RobotDescription) -> AppConfi
 
 
 def run_sim_walk(config: SimWalkConfig,
-                 on_cycle: Callable[[WalkGlue, int], None] | None = None) -> WalkRun:
-    """Walk once (see the module docstring); ``on_cycle(glue, k)`` before every cycle ``k``."""
+                 on_cycle: Callable[[WalkGlue, int], None] | None = None,
+                 live: LivePublisher | None = None) -> WalkRun:
+    """Walk once (see the module docstring); ``on_cycle(glue, k)`` before every cycle ``k``;
+    ``live`` (entered) also publishes every record on Zenoh."""
     wall_start = time.perf_counter()
     terrain = walk_terrain(config)
     sim = RobotSim(terrain=terrain, config=config.sim, seed=config.seed)
@@ -102,6 +105,7 @@ def run_sim_walk(config: SimWalkConfig,
         meters = [MeteredTransport(sim.transports[name]) for name in sim.description.chains]
         glue = WalkGlue(config, sim, factory, meters, max_cycles)
         glue.on_cycle = on_cycle
+        glue.live = live
         backend = SimBackend(meters, f"virtual:{sim.can_channel}", glue.advance)
         app = Application(runtime, backend, description=sim.description, stages=factory)
         glue.attach(app)
