@@ -2,10 +2,14 @@
 
 The control loop only copies records into the :class:`~firmware_py.telemetry.ring.Ring`; this
 thread drains it and publishes each record on ``strider/<robot>/telemetry`` with
-``express=True`` (no batching delay), ``CongestionControl.DROP`` (a slow or absent subscriber
-drops samples rather than blocking the put) and ``Priority.DATA_LOW`` (its own pipeline, below
-anything that might block). A queryable on ``strider/<robot>/telemetry/schema`` answers the
-schema description record, so a host that joins late can check the version and decode.
+``express=True`` (no batching delay), ``CongestionControl.BLOCK`` and ``Priority.DATA_LOW``
+(its own pipeline, below anything that might block). Blocking is this thread's alone: the ring
+decouples the loop, which never waits on it (a full ring drops by its policy and counts what it
+dropped), so a slow subscriber costs counted records in the ring instead of samples dropped
+silently on the wire (with ``DROP``, a 10-minute 200 Hz recording lost 12-16 of 120 000 in
+Zenoh's transmit queue during bursts); an absent subscriber blocks nothing. A queryable on
+``strider/<robot>/telemetry/schema`` answers the schema description record, so a host that
+joins late can check the version and decode.
 
 When the ring is empty the thread waits on its stop event for ``poll_interval_s``, so stopping
 is prompt and ``stop()`` joins the thread and closes the session.
@@ -71,7 +75,7 @@ class TelemetryPublisher:
             self._session = zenoh.open(self._config)
             self._publisher = self._session.declare_publisher(
                 self.key,
-                congestion_control=zenoh.CongestionControl.DROP,
+                congestion_control=zenoh.CongestionControl.BLOCK,
                 priority=zenoh.Priority.DATA_LOW,
                 express=True,
             )
