@@ -48,7 +48,7 @@ from firmware_py.estimation.level import LevelCalibration
 from firmware_py.estimation.odometry import LegOdometry
 from firmware_py.estimation.push import PushDetector, dcm_error_m, unexplained_dcm_rate_m_s
 from firmware_py.estimation.quaternion import align_up_wxyz, quaternion_multiply_wxyz
-from firmware_py.estimation.stance_tilt import StanceTilt
+from firmware_py.estimation.stance_tilt import StanceTilt, soles_up_in_imu
 from firmware_py.model import RobotModel
 from firmware_py.runtime.state import EstimateState, ForceTorqueState, RobotState
 from protocol.robot import RobotDescription
@@ -86,6 +86,7 @@ class StateEstimator:
         self.specific_force_m_s2 = np.zeros(3)  # the accelerometer less the level bias
         self._up_in_imu = np.zeros(3)
         self._soles_up = np.zeros(3)
+        self._sole_ids = (model.sole_frame_id[SIDES[LEFT]], model.sole_frame_id[SIDES[RIGHT]])
         self._com_before_m = np.zeros(3)
         self.contacts = FootContacts(c.contact)
         self.odometry = LegOdometry(model, c.odometry)
@@ -93,7 +94,7 @@ class StateEstimator:
         mounting, self.sensor_height_m = self._fixed_geometry()
         feet = {foot.side: foot for foot in self.description.feet}
         self.stance_tilt = StanceTilt(
-            c.level, model, SIDES, self.sensor_height_m,
+            c.level, model, SIDES,
             tuple((0.5 * feet[s].length_m, 0.5 * feet[s].width_m) for s in SIDES),  # type: ignore[arg-type]
         )
         self.below_sensors = BelowSensorMomentum(model, self.description)
@@ -111,7 +112,7 @@ class StateEstimator:
         self.base_velocity_in_world_m_s = np.zeros(3)
         self.v = np.zeros(model.nv)
         self.foot_vertical_force_n = [0.0, 0.0]  # LEFT, RIGHT: world z [N], this cycle
-        self._cop_in_sensor = np.zeros(3)
+        self._cop_in_sensor_feet = np.zeros((2, 3))  # rows LEFT, RIGHT: sensor frame [m]
         self._cop_in_world = np.zeros(3)
         self._force_in_world_n = np.zeros(3)
         self.sensor_force_in_world_n = np.zeros(3)  # both F/T forces added, world axes [N]
@@ -171,7 +172,9 @@ class StateEstimator:
         odometry, e = self.odometry, state.estimate
         self._measured_cop(e, left, right)
         if self.level.done:  # after the calibration: the accelerometer's own tilt is right
-            self.stance_tilt.update(attitude.quaternion_wxyz, (left, right), dt_s)
+            self.stance_tilt.update(attitude.quaternion_wxyz,
+                                    (float(left.force_n[2]), float(right.force_n[2])),
+                                    self._cop_in_sensor_feet, dt_s)
         acceleration_in_world_m_s2(
             attitude.quaternion_wxyz,
             self.specific_force_m_s2,
@@ -236,12 +239,8 @@ class StateEstimator:
         level = self.level
         if level.done:
             return False
-        placements = self.model.data.oMf
-        soles, up = self._soles_up, self._up_in_imu
-        np.add(placements[self.model.sole_frame_id[SIDES[LEFT]]].rotation[:, 2],
-               placements[self.model.sole_frame_id[SIDES[RIGHT]]].rotation[:, 2], out=soles)
-        np.matmul(soles, placements[self.model.imu_frame_id].rotation, out=up)  # R_imu^T
-        up /= float(np.sqrt(up @ up))
+        up = soles_up_in_imu(self.model, self._sole_ids, (True, True), self._soles_up,
+                             self._up_in_imu)
         if not level.update(accel_m_s2, gyro_rad_s, up, float(left.force_n[2]),
                             float(right.force_n[2]), dt_s):
             return False
@@ -267,12 +266,10 @@ class StateEstimator:
             rotation = odometry.rotation_ft_to_world[i]
             forces[i] = vertical_force_in_world_n(rotation, sensor.force_n)
             if self.contacts.support_weight[i] > 0.0:  # carrying: its CoP is defined
-                cop_in_sensor_frame(
-                    sensor.force_n, sensor.torque_nm, self.sensor_height_m[i], self._cop_in_sensor
-                )
-                point_in_world(
-                    odometry.ft_in_world_m[i], rotation, self._cop_in_sensor, self._cop_in_world
-                )
+                cop = self._cop_in_sensor_feet[i]  # kept for the stance tilt
+                cop_in_sensor_frame(sensor.force_n, sensor.torque_nm, self.sensor_height_m[i],
+                                    cop)
+                point_in_world(odometry.ft_in_world_m[i], rotation, cop, self._cop_in_world)
                 out[0], out[1] = self._cop_in_world[0], self._cop_in_world[1]
             else:
                 out[0], out[1] = odometry.sole_in_world_m[i, 0], odometry.sole_in_world_m[i, 1]

@@ -18,57 +18,63 @@ from __future__ import annotations
 import numpy as np
 
 from firmware_py.estimation.config import LevelConfig
-from firmware_py.estimation.cop import cop_in_sensor_frame
 from firmware_py.estimation.quaternion import integrate_quaternion_wxyz
 from firmware_py.model import RobotModel
-from firmware_py.runtime.state import ForceTorqueState
+
+
+def soles_up_in_imu(model: RobotModel, sole_ids: tuple[int, int], use: tuple[bool, bool],
+                    total_out: np.ndarray, up_out: np.ndarray) -> np.ndarray:
+    """The mean z axis of the ``use``d soles in IMU axes, ``R_imu^T sum R_sole e_z``,
+    normalised, into ``up_out`` (the placements of the last kinematics on ``model.data``;
+    the pelvis orientation cancels). At least one sole must be used."""
+    placements = model.data.oMf
+    total_out[:] = 0.0
+    for i in (0, 1):
+        if use[i]:
+            total_out += placements[sole_ids[i]].rotation[:, 2]
+    np.matmul(total_out, placements[model.imu_frame_id].rotation, out=up_out)
+    up_out /= float(np.sqrt(up_out @ up_out))
+    return up_out
 
 
 class StanceTilt:
     """The stance soles' tilt correction of the attitude (see the module docstring)."""
 
     def __init__(self, config: LevelConfig, model: RobotModel, sides: tuple[str, str],
-                 sensor_height_m: tuple[float, float],
                  half_extent_m: tuple[tuple[float, float], tuple[float, float]]) -> None:
         self.config = config
         self.model = model
-        self._sole_ids = tuple(model.sole_frame_id[side] for side in sides)
-        self.sensor_height_m = sensor_height_m
+        self._sole_ids = (model.sole_frame_id[sides[0]], model.sole_frame_id[sides[1]])
         self.half_extent_m = half_extent_m
-        self._cop = np.zeros(3)
         self._up_sum = np.zeros(3)
         self.up_in_imu = np.zeros(3)
         self.flat = [False, False]  # which soles counted this cycle
         self.corrections = 0  # cycles with a correction, since construction
 
-    def _is_flat(self, i: int, sensor: ForceTorqueState) -> bool:
+    def _is_flat(self, i: int, vertical_force_n: float, cop_in_sole_m: np.ndarray) -> bool:
         c = self.config
-        if float(sensor.force_n[2]) < c.stance_min_force_n:
+        if vertical_force_n < c.stance_min_force_n:
             return False
-        cop_in_sensor_frame(sensor.force_n, sensor.torque_nm, self.sensor_height_m[i], self._cop)
         hx, hy = self.half_extent_m[i]
         f = c.stance_cop_fraction
-        return abs(float(self._cop[0])) <= f * hx and abs(float(self._cop[1])) <= f * hy
+        return abs(float(cop_in_sole_m[0])) <= f * hx and abs(float(cop_in_sole_m[1])) <= f * hy
 
-    def update(self, quaternion_wxyz: np.ndarray, sensors: tuple[ForceTorqueState,
-               ForceTorqueState], dt_s: float) -> bool:
+    def update(self, quaternion_wxyz: np.ndarray, vertical_force_n: tuple[float, float],
+               cop_in_sole_m: np.ndarray, dt_s: float) -> bool:
         """Turn the IMU orientation ``quaternion_wxyz`` (in place) towards the flat soles' up;
-        uses the placements of the last kinematics on ``model.data``. True if it did."""
+        ``vertical_force_n`` each foot's F/T force z [N] and ``cop_in_sole_m`` its CoP in its
+        sensor frame (rows in the sides' order, read only where the force is above
+        ``stance_min_force_n``); uses the placements of the last kinematics on
+        ``model.data``. True if it did."""
         gain = self.config.stance_tilt_gain_per_s
         if gain <= 0.0:
             return False
-        placements = self.model.data.oMf
-        total = self._up_sum
-        total[:] = 0.0
         for i in (0, 1):
-            self.flat[i] = self._is_flat(i, sensors[i])
-            if self.flat[i]:
-                total += placements[self._sole_ids[i]].rotation[:, 2]
+            self.flat[i] = self._is_flat(i, vertical_force_n[i], cop_in_sole_m[i])
         if not (self.flat[0] or self.flat[1]):
             return False
-        up = self.up_in_imu
-        np.matmul(total, placements[self.model.imu_frame_id].rotation, out=up)  # R_imu^T
-        up /= float(np.sqrt(up @ up))
+        up = soles_up_in_imu(self.model, self._sole_ids, (self.flat[0], self.flat[1]),
+                             self._up_sum, self.up_in_imu)
         w, x, y, z = (float(v) for v in quaternion_wxyz)
         # The world z axis in IMU axes as the filter believes it.
         bx, by, bz = 2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)

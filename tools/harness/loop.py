@@ -6,8 +6,6 @@ from __future__ import annotations
 import contextlib
 import gc
 import math
-import os
-import sys
 import time
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass, field
@@ -20,6 +18,7 @@ from firmware_py.runtime.state import JointCommand, RobotState
 from firmware_py.walking.config import WalkingConfig
 from sim_bus.plant import Plant, PlantConfig, brick_terrain, paper_footholds
 from sim_bus.plant.frames import rotation_from_quaternion
+from sim_bus.robot.stdio import c_stdout_to_stderr
 from tools.harness.estimate import GroundTruthEstimator
 from tools.harness.plant_model import plant_matched_model
 
@@ -66,22 +65,9 @@ def make_plant(config: HarnessConfig) -> Plant:
                                 "left" if gait.first_swing_left else "right")
     plant_config = PlantConfig(seed=config.seed,
                                initial_joint_noise_rad=config.initial_joint_noise_rad)
-    with _stdout_to_stderr():
+    # PyBullet prints argv[0]= to fd 1 when it connects: keep a --json stdout clean.
+    with c_stdout_to_stderr():
         return Plant(config=plant_config, terrain=brick_terrain(footholds, config.brick_height_m))
-
-
-@contextlib.contextmanager
-def _stdout_to_stderr() -> Iterator[None]:
-    """PyBullet's C library prints ``argv[0]=`` to file descriptor 1 when it connects, which
-    would corrupt a ``--json`` stdout: send fd 1 to fd 2 meanwhile."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    try:
-        os.dup2(2, 1)
-        yield
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
 
 
 class Loop:

@@ -13,7 +13,6 @@ from firmware_py.estimation.contact import SIDES
 from firmware_py.estimation.quaternion import rotation_from_quaternion_wxyz
 from firmware_py.estimation.stance_tilt import StanceTilt
 from firmware_py.model import RobotModel
-from firmware_py.runtime.state import ForceTorqueState
 
 DT = 0.005
 HEIGHT_M = 0.05  # the F/T frame above the sole (the standing pose's)
@@ -39,16 +38,15 @@ def _believed_up(q_wxyz: np.ndarray) -> np.ndarray:
     return rotation_from_quaternion_wxyz(q_wxyz, np.zeros((3, 3))).T @ np.array([0.0, 0.0, 1.0])
 
 
-def _wrench(force_n: float, cop_xy_m: tuple[float, float]) -> ForceTorqueState:
-    """A sensor wrench whose CoP is ``cop_xy_m`` on the sole, HEIGHT_M below the sensor."""
-    ft = ForceTorqueState()
-    ft.force_n[:] = (0.0, 0.0, force_n)
-    ft.torque_nm[:] = (cop_xy_m[1] * force_n, -cop_xy_m[0] * force_n, 0.0)
-    return ft
+def _feet(*feet: tuple[float, tuple[float, float]]) -> tuple[tuple[float, float], np.ndarray]:
+    """The stance tilt's inputs for (force [N], CoP on the sole [m]) per foot: the forces and
+    the CoPs in each sensor frame (the sole plane HEIGHT_M below it)."""
+    cops = np.array([[x, y, -HEIGHT_M] for _, (x, y) in feet])
+    return (feet[0][0], feet[1][0]), cops
 
 
 def _tilt(model: RobotModel, config: LevelConfig) -> StanceTilt:
-    return StanceTilt(config, model, SIDES, (HEIGHT_M, HEIGHT_M), ((0.1, 0.055), (0.1, 0.055)))
+    return StanceTilt(config, model, SIDES, ((0.1, 0.055), (0.1, 0.055)))
 
 
 def test_a_flat_loaded_sole_pulls_the_tilt_at_the_gain_and_keeps_the_heading(model) -> None:
@@ -57,10 +55,10 @@ def test_a_flat_loaded_sole_pulls_the_tilt_at_the_gain_and_keeps_the_heading(mod
     q = pin.Quaternion(pin.rpy.rpyToMatrix(0.0, math.radians(0.5), 0.3)).coeffs()[[3, 0, 1, 2]]
     q = np.array(q)
     start = math.acos(float(_believed_up(q) @ kinematic_up))
-    feet = (_wrench(220.0, (0.01, -0.005)), _wrench(5.0, (0.0, 0.0)))  # one foot loaded
+    forces, cops = _feet((220.0, (0.01, -0.005)), (5.0, (0.0, 0.0)))  # one foot loaded
     yaw = math.atan2(*rotation_from_quaternion_wxyz(q, np.zeros((3, 3)))[[1, 0], 0])
     for _ in range(100):  # 0.5 s: e^-1 of the error left at 2/s
-        assert tilt.update(q, feet, DT)
+        assert tilt.update(q, forces, cops, DT)
     left = math.acos(min(1.0, float(_believed_up(q) @ kinematic_up)))
     assert tilt.flat == [True, False]
     assert left == pytest.approx(start * math.exp(-1.0), rel=0.05)
@@ -78,7 +76,8 @@ def test_no_correction_from_a_rolling_or_light_sole(model, force_n, cop) -> None
     q = np.array([0.999, 0.03, 0.0, 0.0])
     q /= np.linalg.norm(q)
     before = q.copy()
-    assert not tilt.update(q, (_wrench(force_n, cop), _wrench(force_n, cop)), DT)
+    forces, cops = _feet((force_n, cop), (force_n, cop))
+    assert not tilt.update(q, forces, cops, DT)
     assert np.array_equal(q, before) and tilt.flat == [False, False]
 
 
@@ -87,5 +86,6 @@ def test_gain_zero_turns_it_off(model) -> None:
     _sole_up_in_imu(model)
     q = np.array([0.999, 0.03, 0.0, 0.0])
     q /= np.linalg.norm(q)
-    assert not tilt.update(q, (_wrench(220.0, (0.0, 0.0)),) * 2, DT)
+    forces, cops = _feet((220.0, (0.0, 0.0)), (220.0, (0.0, 0.0)))
+    assert not tilt.update(q, forces, cops, DT)
     assert tilt.corrections == 0
