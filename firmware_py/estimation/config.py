@@ -116,9 +116,15 @@ class LevelConfig:
       (:mod:`~.stance_tilt`): the attitude's tilt is pulled towards the up of every sole
       that carries ``stance_min_force_n`` [N] with its CoP within ``stance_cop_fraction`` of
       the sole's half-length and half-width, at this rate [1/s]; 0: off (uneven ground).
+    - ``align_heading``: when the calibration completes, also turn the attitude's heading
+      so that the soles' mean forward axis is world +x: the world frame is the start
+      stance's (its origin is already the feet's midpoint, :class:`OdometryConfig`), and an
+      IMU's own heading (gyro-integrated or magnetic) is not. Every step turns by the
+      heading error in the world: 9 mrad made 1.4 mm of sideways drift per 0.15 m step.
     """
 
     enabled: bool = True
+    align_heading: bool = True
     settle_s: float = 0.2
     duration_s: float = 0.3
     min_foot_force_n: float = 100.0

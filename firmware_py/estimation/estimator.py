@@ -47,8 +47,12 @@ from firmware_py.estimation.external_force import BelowSensorMomentum, ExternalF
 from firmware_py.estimation.level import LevelCalibration
 from firmware_py.estimation.odometry import LegOdometry
 from firmware_py.estimation.push import PushDetector, dcm_error_m, unexplained_dcm_rate_m_s
-from firmware_py.estimation.quaternion import align_up_wxyz, quaternion_multiply_wxyz
-from firmware_py.estimation.stance_tilt import StanceTilt, soles_up_in_imu
+from firmware_py.estimation.quaternion import (
+    align_up_wxyz,
+    align_yaw_wxyz,
+    quaternion_multiply_wxyz,
+)
+from firmware_py.estimation.stance_tilt import StanceTilt, soles_axis_in_imu, soles_up_in_imu
 from firmware_py.model import RobotModel
 from firmware_py.runtime.state import EstimateState, ForceTorqueState, RobotState
 from protocol.robot import RobotDescription
@@ -86,6 +90,8 @@ class StateEstimator:
         self.specific_force_m_s2 = np.zeros(3)  # the accelerometer less the level bias
         self._up_in_imu = np.zeros(3)
         self._soles_up = np.zeros(3)
+        self._soles_forward_in_imu = np.zeros(3)
+        self.heading_aligned_rad = 0.0  # the heading the level calibration removed [rad]
         self._sole_ids = (model.sole_frame_id[SIDES[LEFT]], model.sole_frame_id[SIDES[RIGHT]])
         self._com_before_m = np.zeros(3)
         self.contacts = FootContacts(c.contact)
@@ -245,6 +251,13 @@ class StateEstimator:
                             float(right.force_n[2]), dt_s):
             return False
         align_up_wxyz(self.attitude.quaternion_wxyz, level.up_in_imu)
+        if self.config.level.align_heading:
+            forward = soles_axis_in_imu(self.model, self._sole_ids, (True, True), 0,
+                                        self._soles_up, self._soles_forward_in_imu)
+            self.heading_aligned_rad = align_yaw_wxyz(self.attitude.quaternion_wxyz, forward)
+            # The feet stood still since start-up: placed again, around the same midpoint,
+            # with the start stance's heading.
+            self.odometry.reset()
         return True
 
     def _sensor_forces_in_world(self, left: ForceTorqueState, right: ForceTorqueState) -> None:

@@ -103,3 +103,29 @@ def align_up_wxyz(q: np.ndarray, up_in_frame: np.ndarray) -> np.ndarray:
     quaternion_multiply_wxyz(q, d, q)
     q /= math.sqrt(float(q @ q))
     return q
+
+
+def align_yaw_wxyz(q: np.ndarray, forward_in_frame: np.ndarray) -> float:
+    """Turn ``q`` in place about the world's vertical so that ``forward_in_frame`` points
+    along world +x in the horizontal plane; returns the heading removed [rad].
+
+    ``q <- Rz(-psi) q`` with ``psi`` the world heading of ``R(q) forward``: roll and pitch
+    (the up seen in the frame) are unchanged. A vertical ``forward`` has no heading: ``q``
+    is left as it is and 0 returned.
+    """
+    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    f = forward_in_frame
+    fx, fy, fz = float(f[0]), float(f[1]), float(f[2])
+    # First two rows of R(q) times forward: its world x and y.
+    wx = (1.0 - 2.0 * (y * y + z * z)) * fx + 2.0 * (x * y - z * w) * fy
+    wx += 2.0 * (x * z + y * w) * fz
+    wy = 2.0 * (x * y + z * w) * fx + (1.0 - 2.0 * (x * x + z * z)) * fy
+    wy += 2.0 * (y * z - x * w) * fz
+    if math.hypot(wx, wy) < 1e-9:
+        return 0.0
+    psi = math.atan2(wy, wx)
+    c, s = math.cos(-0.5 * psi), math.sin(-0.5 * psi)
+    # (c, 0, 0, s) * (w, x, y, z)
+    q[0], q[1], q[2], q[3] = c * w - s * z, c * x - s * y, c * y + s * x, c * z + s * w
+    q /= math.sqrt(float(q @ q))
+    return psi

@@ -27,14 +27,21 @@ def soles_up_in_imu(model: RobotModel, sole_ids: tuple[int, int], use: tuple[boo
     """The mean z axis of the ``use``d soles in IMU axes, ``R_imu^T sum R_sole e_z``,
     normalised, into ``up_out`` (the placements of the last kinematics on ``model.data``;
     the pelvis orientation cancels). At least one sole must be used."""
+    return soles_axis_in_imu(model, sole_ids, use, 2, total_out, up_out)
+
+
+def soles_axis_in_imu(model: RobotModel, sole_ids: tuple[int, int], use: tuple[bool, bool],
+                      axis: int, total_out: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """The mean of the ``use``d soles' ``axis`` (0 x forward, 1 y, 2 z up) in IMU axes,
+    normalised, into ``out`` (as :func:`soles_up_in_imu`)."""
     placements = model.data.oMf
     total_out[:] = 0.0
     for i in (0, 1):
         if use[i]:
-            total_out += placements[sole_ids[i]].rotation[:, 2]
-    np.matmul(total_out, placements[model.imu_frame_id].rotation, out=up_out)
-    up_out /= float(np.sqrt(up_out @ up_out))
-    return up_out
+            total_out += placements[sole_ids[i]].rotation[:, axis]
+    np.matmul(total_out, placements[model.imu_frame_id].rotation, out=out)
+    out /= float(np.sqrt(out @ out))
+    return out
 
 
 class StanceTilt:

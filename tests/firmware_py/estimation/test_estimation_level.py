@@ -9,7 +9,11 @@ import pytest
 
 from firmware_py.estimation.config import EstimatorConfigError, LevelConfig
 from firmware_py.estimation.level import LevelCalibration
-from firmware_py.estimation.quaternion import align_up_wxyz, rotation_from_quaternion_wxyz
+from firmware_py.estimation.quaternion import (
+    align_up_wxyz,
+    align_yaw_wxyz,
+    rotation_from_quaternion_wxyz,
+)
 
 G = 9.81
 DT = 0.005
@@ -76,12 +80,17 @@ def test_config_is_validated() -> None:
     LevelConfig(settle_s=0.0)
 
 
+def _random_orientation(rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """A random unit quaternion (w, x, y, z) and its rotation matrix."""
+    q = rng.normal(size=4)
+    q /= np.linalg.norm(q)
+    return q, rotation_from_quaternion_wxyz(q, np.zeros((3, 3)))
+
+
 def test_align_up_turns_the_believed_up_onto_the_kinematic_one_and_keeps_heading() -> None:
     rng = np.random.default_rng(6)
     for _ in range(20):
-        q = rng.normal(size=4)
-        q /= np.linalg.norm(q)
-        before = rotation_from_quaternion_wxyz(q, np.zeros((3, 3)))
+        q, before = _random_orientation(rng)
         target = before.T @ np.array([0.0, 0.0, 1.0]) + rng.normal(0.0, 0.02, 3)
         target /= np.linalg.norm(target)
         align_up_wxyz(q, target)
@@ -91,3 +100,23 @@ def test_align_up_turns_the_believed_up_onto_the_kinematic_one_and_keeps_heading
         # The least rotation: the frame turned by the tilt change only (~0.02 rad).
         angle = math.acos(min(1.0, (np.trace(before.T @ after) - 1.0) / 2.0))
         assert angle < 0.1
+
+
+def test_align_yaw_points_the_forward_axis_at_world_x_and_keeps_the_up() -> None:
+    rng = np.random.default_rng(8)
+    for _ in range(20):
+        q, before = _random_orientation(rng)
+        forward = rng.normal(size=3)
+        forward /= np.linalg.norm(forward)
+        f_world = before @ forward
+        removed = align_yaw_wxyz(q, forward)
+        assert removed == pytest.approx(math.atan2(f_world[1], f_world[0]), abs=1e-12)
+        after = rotation_from_quaternion_wxyz(q, np.zeros((3, 3)))
+        turned = after @ forward
+        assert abs(turned[1]) < 1e-12 and turned[0] > 0.0
+        assert turned[2] == pytest.approx(f_world[2], abs=1e-12)  # a turn about world z only
+        assert np.allclose(after.T @ [0.0, 0.0, 1.0], before.T @ [0.0, 0.0, 1.0], atol=1e-12)
+        assert abs(np.linalg.norm(q) - 1.0) < 1e-12
+    q = np.array([1.0, 0.0, 0.0, 0.0])
+    assert align_yaw_wxyz(q, np.array([0.0, 0.0, 1.0])) == 0.0  # vertical: no heading
+    assert np.array_equal(q, [1.0, 0.0, 0.0, 0.0])

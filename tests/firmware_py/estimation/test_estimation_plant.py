@@ -29,6 +29,7 @@ from estimation_plant_harness import (
 
 from firmware_py.estimation import StateEstimator
 from firmware_py.estimation.config import EstimatorConfig, LevelConfig
+from firmware_py.estimation.quaternion import quaternion_multiply_wxyz
 from firmware_py.model import RobotModel
 from firmware_py.runtime.interfaces import Estimator
 from firmware_py.runtime.state import RobotState
@@ -288,3 +289,46 @@ def test_an_accelerometer_bias_is_calibrated_away_while_standing(
         assert error < 0.05
     else:
         assert error > 0.7 * faked
+
+
+def _heading_rad(x: float, y: float, z: float, w: float) -> float:
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+@pytest.mark.parametrize("align", [True, False], ids=["heading-aligned", "imu-heading"])
+def test_the_level_calibration_takes_the_heading_from_the_start_stance(
+    plant: Plant, model: RobotModel, align: bool
+) -> None:
+    """An IMU whose own heading is 20 mrad off (its on-board estimate: gyro-integrated or
+    magnetic, not the bricks'): with ``align_heading`` the calibration turns the estimate to
+    the soles' forward axis, the world's +x, and places the feet again; without it every
+    frame stays turned by the IMU's heading (1.4 mm sideways per 0.15 m step walking)."""
+    plant.reset()
+    config = EstimatorConfig(level=LevelConfig(align_heading=align, stance_tilt_gain_per_s=0.0))
+    estimator = StateEstimator(model, config=config)
+    controller, state = StandingController(plant), RobotState.create()
+    offset = 0.02
+    turn = np.array([math.cos(0.5 * offset), 0.0, 0.0, math.sin(0.5 * offset)])
+    for _ in range(round(1.0 / DT_S)):
+        run_cycle(plant, controller)
+        read_sensors(plant, state)
+        imu = state.sensors.imu
+        quaternion_multiply_wxyz(turn, imu.quaternion_wxyz, imu.quaternion_wxyz)
+        estimator.update(state, DT_S)
+    _, truth_xyzw = plant.base_pose()
+    error = _heading_rad(*estimator.odometry.q[3:7]) - _heading_rad(*truth_xyzw)
+    sole_errors = []
+    for i, side in enumerate(("left", "right")):
+        sole, _ = plant.link_pose_in_world(model.description.foot(side).sole_frame)
+        sole_errors.append(float(np.linalg.norm(estimator.odometry.sole_in_world_m[i] - sole)))
+    print(f"\nIMU heading {offset * 1e3:.0f} mrad off, align_heading={align}: heading error "
+          f"{error * 1e3:.2f} mrad, removed {estimator.heading_aligned_rad * 1e3:.2f} mrad, "
+          f"soles {sole_errors[0] * 1e3:.2f} / {sole_errors[1] * 1e3:.2f} mm")
+    assert estimator.level.done
+    if align:
+        assert abs(error) < 1e-3
+        assert estimator.heading_aligned_rad == pytest.approx(offset, abs=1e-3)
+        assert max(sole_errors) < 2e-3
+    else:
+        assert error == pytest.approx(offset, abs=1e-3)
+        assert estimator.heading_aligned_rad == 0.0
