@@ -33,12 +33,8 @@ def acceleration_in_world_m_s2(
 
     ``q`` (w, x, y, z) is the IMU's orientation, ``f`` its specific force in IMU axes.
     """
-    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
-    fx, fy, fz = (
-        float(specific_force_m_s2[0]),
-        float(specific_force_m_s2[1]),
-        float(specific_force_m_s2[2]),
-    )
+    w, x, y, z = q.tolist()  # Python floats: cheaper than numpy scalars, the same values
+    fx, fy, fz = specific_force_m_s2.tolist()
     out[0] = (
         (1.0 - 2.0 * (y * y + z * z)) * fx + 2.0 * (x * y - z * w) * fy + 2.0 * (x * z + y * w) * fz
     )
@@ -59,12 +55,12 @@ def tilt_error(q: np.ndarray, specific_force_m_s2: np.ndarray) -> tuple[float, f
 
     ``|e|`` is the sine of the tilt error; zero vector when the force is zero.
     """
-    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    w, x, y, z = q.tolist()
     # Believed up axis in IMU axes: R^T e_z, the third row of R.
     ux = 2.0 * (x * z - w * y)
     uy = 2.0 * (y * z + w * x)
     uz = w * w - x * x - y * y + z * z
-    fx, fy, fz = (float(v) for v in specific_force_m_s2)
+    fx, fy, fz = specific_force_m_s2.tolist()
     norm = math.sqrt(fx * fx + fy * fy + fz * fz)
     if norm <= 0.0:
         return 0.0, 0.0, 0.0, 0.0
@@ -135,26 +131,22 @@ class AttitudeFilter:
         weight *= max(0.0, 1.0 - abs(norm - self.gravity_m_s2) / c.accel_gate_m_s2)
         startup = not self._startup_done
         kp = (c.startup_tilt_gain_per_s if startup else c.tilt_gain_per_s) * weight
-        gx, gy, gz = float(gyro_rad_s[0]), float(gyro_rad_s[1]), float(gyro_rad_s[2])
+        gx, gy, gz = gyro_rad_s.tolist()
         if startup:
             self._accumulate_still_gyro(gx, gy, gz)
         else:
             ki_dt = c.bias_gain_per_s2 * weight * dt_s
             b = self.gyro_bias_rad_s
             limit = c.max_bias_rad_s
-            b[0] = min(limit, max(-limit, float(b[0]) - ki_dt * ex))
-            b[1] = min(limit, max(-limit, float(b[1]) - ki_dt * ey))
-            b[2] = min(limit, max(-limit, float(b[2]) - ki_dt * ez))
-        b = self.gyro_bias_rad_s
+            bx, by, bz = b.tolist()
+            b[0] = min(limit, max(-limit, bx - ki_dt * ex))
+            b[1] = min(limit, max(-limit, by - ki_dt * ey))
+            b[2] = min(limit, max(-limit, bz - ki_dt * ez))
+        bx, by, bz = self.gyro_bias_rad_s.tolist()
+        rx, ry, rz = gx - bx, gy - by, gz - bz
         rate = self.angular_velocity_rad_s
-        rate[0], rate[1], rate[2] = gx - float(b[0]), gy - float(b[1]), gz - float(b[2])
-        integrate_quaternion_wxyz(
-            q,
-            float(rate[0]) + kp * ex,
-            float(rate[1]) + kp * ey,
-            float(rate[2]) + kp * ez,
-            dt_s,
-        )
+        rate[0], rate[1], rate[2] = rx, ry, rz
+        integrate_quaternion_wxyz(q, rx + kp * ex, ry + kp * ey, rz + kp * ez, dt_s)
         self.elapsed_s += dt_s
         if startup and self.elapsed_s >= c.startup_s:
             self._finish_startup()

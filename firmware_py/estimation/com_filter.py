@@ -19,6 +19,8 @@ Everything works in preallocated arrays (``out=``); nothing survives a call.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from firmware_py.estimation.config import ComFilterConfig
@@ -72,8 +74,9 @@ class ComKalmanFilter:
         self._state_scratch = np.zeros((3, columns))
         self._covariance_scratch = np.zeros((3, 3))
         self._product = np.zeros((3, 3))
-        self._gain = np.zeros((3, 1))
-        self._innovation = np.zeros((1, columns))
+        # Flat views of state and covariance: one-index element writes are the cheapest.
+        self._state_flat = self.state.reshape(-1)
+        self._covariance_flat = self.covariance.reshape(-1)
 
     def reset(self, position: np.ndarray) -> None:
         """Start at ``position`` (one entry per column) at rest, initial covariance."""
@@ -94,23 +97,42 @@ class ComKalmanFilter:
         np.matmul(self._product, f.T, out=self._covariance_scratch)
         np.add(self._covariance_scratch, self._noise, out=self.covariance)
 
-    def update(self, component: int, measurement: np.ndarray, variance: float,
+    def update(self, component: int, measurement: Sequence[float], variance: float,
                gate_sigma: float | None = None) -> None:
         """Fuse a direct measurement of row ``component`` (one value per column) with noise
         ``variance`` (in that row's unit squared); with ``gate_sigma`` the innovation is
         clipped to that many of its standard deviations (robust to outliers)."""
-        p = self.covariance
-        innovation_variance = float(p[component, component]) + variance
-        np.divide(p[:, component : component + 1], innovation_variance, out=self._gain)
-        np.subtract(measurement, self.state[component], out=self._innovation[0])
-        if gate_sigma is not None:
-            bound = gate_sigma * innovation_variance**0.5
-            np.clip(self._innovation, -bound, bound, out=self._innovation)
-        # x += K (z - x_c);  P -= K P_c  (P_c: the measured row; P stays symmetric).
-        np.multiply(self._gain, self._innovation, out=self._state_scratch)
-        self.state += self._state_scratch
-        np.multiply(self._gain, p[component : component + 1, :], out=self._product)
-        p -= self._product
+        # Python floats on the 3 x 3 and 3 x n numbers: the same IEEE operations, in the same
+        # order, as the numpy expressions they replace (``K = P_c / s``, ``x += K e``,
+        # ``P -= K P_c``), without a numpy call per operation.
+        rows = self.covariance.tolist()
+        measured = rows[component]  # P_c, read before P changes (P stays symmetric)
+        innovation_variance = measured[component] + variance
+        gain = (rows[0][component] / innovation_variance,
+                rows[1][component] / innovation_variance,
+                rows[2][component] / innovation_variance)  # fmt: skip
+        state, flat = self.state.tolist(), self._state_flat
+        current, columns = state[component], self.columns
+        bound = None if gate_sigma is None else gate_sigma * innovation_variance**0.5
+        for j in range(columns):
+            innovation = float(measurement[j]) - current[j]
+            if bound is not None:
+                innovation = clip_like_numpy(innovation, -bound, bound)
+            for k in (0, 1, 2):
+                flat[k * columns + j] = state[k][j] + gain[k] * innovation
+        p = self._covariance_flat
+        for k in (0, 1, 2):
+            row, g = rows[k], gain[k]
+            p[3 * k] = row[0] - g * measured[0]
+            p[3 * k + 1] = row[1] - g * measured[1]
+            p[3 * k + 2] = row[2] - g * measured[2]
+
+
+def clip_like_numpy(value: float, low: float, high: float) -> float:
+    """``np.clip(value, low, high)`` of Python floats: numpy's ``min(max(value, low), high)``
+    with its comparisons and its NaN propagation (a NaN operand on the left is kept)."""
+    value = value if value != value or value > low else low
+    return value if value != value or value < high else high
 
 
 class ComStateFilter:
@@ -178,33 +200,38 @@ The acceleration measurements' innovations are clipped at ``acceleration_gate_si
         dt_s: float,
     ) -> None:
         """One cycle of ``dt_s`` [s]; ``cop_xy_m`` None when no foot is in contact."""
-        h, v, xy, z = self.horizontal, self.vertical, self._xy, self._z
-        xy[0], xy[1], z[0] = com_kinematic_m[0], com_kinematic_m[1], com_kinematic_m[2]
-        carried = self._carried_m_s2
+        # Python floats for the 3-vectors (bit for bit the numpy operations they replace).
+        h, v = self.horizontal, self.vertical
+        cx, cy, cz = com_kinematic_m.tolist()
         if not self.started:
+            xy, z = self._xy, self._z
+            xy[0], xy[1], z[0] = cx, cy, cz
             h.reset(xy)
             v.reset(z)
-            carried[:] = 0.0
+            ax = ay = az = 0.0
             self.started = True
         else:
             h.predict(dt_s)
             v.predict(dt_s)
-            np.subtract(com_minus_imu_rate_m_s, self._previous_rate_m_s, out=carried)
-            carried /= dt_s
+            rx, ry, rz = com_minus_imu_rate_m_s.tolist()
+            px, py, pz = self._previous_rate_m_s.tolist()
+            ax, ay, az = (rx - px) / dt_s, (ry - py) / dt_s, (rz - pz) / dt_s
         np.copyto(self._previous_rate_m_s, com_minus_imu_rate_m_s)
-        h.update(POSITION, xy, self._position_variance)
-        v.update(POSITION, z, self._position_variance)
+        h.update(POSITION, (cx, cy), self._position_variance)
+        v.update(POSITION, (cz,), self._position_variance)
         if self._imu_variance is not None:
-            carried += imu_acceleration_in_world_m_s2
-            xy[0], xy[1], z[0] = carried[0], carried[1], carried[2]
-            h.update(ACCELERATION, xy, self._imu_variance, self._gate)
-            v.update(ACCELERATION, z, self._imu_variance, self._gate)
+            ix, iy, iz = imu_acceleration_in_world_m_s2.tolist()
+            ax, ay, az = ax + ix, ay + iy, az + iz
+            h.update(ACCELERATION, (ax, ay), self._imu_variance, self._gate)
+            v.update(ACCELERATION, (az,), self._imu_variance, self._gate)
+        carried = self._carried_m_s2  # kept for inspection: the carried IMU acceleration
+        carried[0], carried[1], carried[2] = ax, ay, az
         if self._lip_variance is not None and cop_xy_m is not None:
             w2 = omega_per_s * omega_per_s
-            xy[0] = w2 * (float(com_kinematic_m[0]) - float(cop_xy_m[0]))
-            xy[1] = w2 * (float(com_kinematic_m[1]) - float(cop_xy_m[1]))
-            h.update(ACCELERATION, xy, self._lip_variance, self._gate)
-        for row, out in ((POSITION, self.position_m), (VELOCITY, self.velocity_m_s),
-                         (ACCELERATION, self.acceleration_m_s2)):  # fmt: skip
-            out[0:2] = h.state[row]
-            out[2] = v.state[row, 0]
+            lip = (w2 * (cx - float(cop_xy_m[0])), w2 * (cy - float(cop_xy_m[1])))
+            h.update(ACCELERATION, lip, self._lip_variance, self._gate)
+        (pxy, vxy, axy), ((pz,), (vz,), (az,)) = h.state.tolist(), v.state.tolist()
+        self.position_m[0], self.position_m[1], self.position_m[2] = pxy[0], pxy[1], pz
+        self.velocity_m_s[0], self.velocity_m_s[1], self.velocity_m_s[2] = vxy[0], vxy[1], vz
+        acceleration = self.acceleration_m_s2
+        acceleration[0], acceleration[1], acceleration[2] = axy[0], axy[1], az

@@ -187,40 +187,46 @@ class ExternalForceObserver:
             np.copyto(self._previous_momentum, q)
             self.started = True
             return
-        a, r, m = self.com_acceleration_m_s2, self.residual_n, self.mass_above_sensors_kg
+        m = self.mass_above_sensors_kg
+        # Python floats for the 3-vectors: the numpy operations they replace, in the same
+        # order (bit for bit), without a numpy call per operation.
+        rx, ry, rz = rate.tolist()
+        px, py, pz = self._previous_rate_m_s.tolist()
+        ix, iy, iz = imu_acceleration_in_world_m_s2.tolist()
         # a = a_imu + d/dt (rate of c - p_imu);  r = m_above (a - g) - dq/dt - F
-        np.subtract(rate, self._previous_rate_m_s, out=a)
-        a /= dt_s
-        a += imu_acceleration_in_world_m_s2
-        np.subtract(q, self._previous_momentum, out=r)
-        r /= -dt_s
-        r -= sensor_force_in_world_n
-        r[0] += m * float(a[0])
-        r[1] += m * float(a[1])
-        r[2] += m * (float(a[2]) + self.gravity_m_s2)
+        ax, ay, az = (rx - px) / dt_s + ix, (ry - py) / dt_s + iy, (rz - pz) / dt_s + iz
+        qx, qy, qz = q.tolist()
+        px, py, pz = self._previous_momentum.tolist()
+        fx, fy, fz = sensor_force_in_world_n.tolist()
+        dt = -dt_s
+        residual = ((qx - px) / dt - fx + m * ax, (qy - py) / dt - fy + m * ay,
+                    (qz - pz) / dt - fz + m * (az + self.gravity_m_s2))  # fmt: skip
+        a, r = self.com_acceleration_m_s2, self.residual_n
+        a[0], a[1], a[2] = ax, ay, az
+        r[0], r[1], r[2] = residual
         np.copyto(self._previous_rate_m_s, rate)
         np.copyto(self._previous_momentum, q)
-        self._filter(dt_s)
+        self._filter(residual, dt_s)
         self.elapsed_s += dt_s
         self._learn_bias(dt_s)
-        f_hat, out = self.raw_force_in_world_n, self.force_in_world_n
-        out[0] = float(f_hat[0]) - float(self.bias_xy_n[0])
-        out[1] = float(f_hat[1]) - float(self.bias_xy_n[1])
-        out[2] = float(f_hat[2])
-        self.horizontal_n = math.hypot(float(out[0]), float(out[1]))
+        (fx, fy, fz), (bx, by) = self.raw_force_in_world_n.tolist(), self.bias_xy_n.tolist()
+        out = self.force_in_world_n
+        out[0], out[1], out[2] = fx - bx, fy - by, fz
+        self.horizontal_n = math.hypot(fx - bx, fy - by)
 
-    def _filter(self, dt_s: float) -> None:
-        """``f_hat += K dt (median of the last three r - f_hat)``."""
+    def _filter(self, residual: tuple[float, float, float], dt_s: float) -> None:
+        """``f_hat += K dt (median of the last three r - f_hat)``; ``residual`` this cycle's r."""
         history, f_hat = self._residuals, self.raw_force_in_world_n
+        one, two = history[0].tolist(), history[1].tolist()  # the last r, the one before
         history[2] = history[1]
         history[1] = history[0]
-        history[0] = self.residual_n
+        history[0] = residual
         gain = min(self.config.gain_per_s * dt_s, 1.0)
-        new, one, two = history.tolist()  # rows: this cycle's r, the last, the one before
         median = self.config.median_of_three
+        estimate = f_hat.tolist()
         for k in (0, 1, 2):
-            value = median_of_three(new[k], one[k], two[k]) if median else new[k]
-            f_hat[k] += gain * (value - float(f_hat[k]))
+            value = median_of_three(residual[k], one[k], two[k]) if median else residual[k]
+            f_hat[k] = estimate[k] + gain * (value - estimate[k])
 
     def _learn_bias(self, dt_s: float) -> None:
         """Running mean over the first ``bias_initial_s``, then the slow filter (paused while
@@ -229,7 +235,8 @@ class ExternalForceObserver:
         if tau is None:
             return
         f_hat, bias = self.raw_force_in_world_n, self.bias_xy_n
-        dx, dy = float(f_hat[0]) - float(bias[0]), float(f_hat[1]) - float(bias[1])
+        (fx, fy, _), (bx, by) = f_hat.tolist(), bias.tolist()
+        dx, dy = fx - bx, fy - by
         self._cycles += 1
         if self.elapsed_s <= self.config.bias_initial_s:
             weight = 1.0 / self._cycles
@@ -237,5 +244,5 @@ class ExternalForceObserver:
             weight = min(dt_s / tau, 1.0)
         else:
             return
-        bias[0] += weight * dx
-        bias[1] += weight * dy
+        bias[0] = bx + weight * dx
+        bias[1] = by + weight * dy

@@ -84,22 +84,25 @@ class LegOdometry:
         ``pelvis_angular_velocity_rad_s`` is in pelvis axes (the IMU's, bias removed).
         """
         q, v = self.q, self._v_relative
-        q[0:3] = 0.0
-        # pinocchio's free-flyer quaternion is (x, y, z, w).
-        q[3:6] = pelvis_quaternion_wxyz[1:4]
-        q[6] = pelvis_quaternion_wxyz[0]
+        # pinocchio's free-flyer quaternion is (x, y, z, w); element writes of Python floats
+        # are cheaper than slice assignments of 3- and 4-vectors.
+        w, x, y, z = pelvis_quaternion_wxyz.tolist()
+        q[0] = q[1] = q[2] = 0.0
+        q[3], q[4], q[5], q[6] = x, y, z, w
         self.model.index.joints_into_q(joint_positions_rad, q)
         # The base origin held still (linear velocity 0), rotating at the measured rate.
-        v[0:3] = 0.0
-        v[3:6] = pelvis_angular_velocity_rad_s
+        wx, wy, wz = pelvis_angular_velocity_rad_s.tolist()
+        v[0] = v[1] = v[2] = 0.0
+        v[3], v[4], v[5] = wx, wy, wz
         self.model.index.joints_into_v(joint_velocities_rad_s, v)
         model, data = self.model.model, self.model.data
         pin.centerOfMass(model, data, q, v, False)
         pin.updateFramePlacements(model, data)
         placements = data.oMf
         self._relative_rates(placements[self._imu_id].translation)
-        for i in (LEFT, RIGHT):
-            np.copyto(self._sole_relative_m[i], placements[self._sole_ids[i]].translation)
+        relative = self._sole_relative_m
+        relative[LEFT] = placements[self._sole_ids[LEFT]].translation
+        relative[RIGHT] = placements[self._sole_ids[RIGHT]].translation
         if not self.initialised:
             self._place_on_ground()
             self.initialised = True
@@ -121,12 +124,14 @@ class LegOdometry:
         # The IMU point moves with the pelvis: omega_world x (p_imu - p_base).
         rotation = self.model.data.oMf[self.model.pelvis_frame_id].rotation
         np.matmul(rotation, self._v_relative[3:6], out=self._omega_in_world)
-        w = self._omega_in_world
-        r = imu_relative_m
+        # Python floats: the numpy scalar arithmetic they replace, bit for bit, cheaper.
+        wx, wy, wz = self._omega_in_world.tolist()
+        rx, ry, rz = imu_relative_m.tolist()
+        cx, cy, cz = self.com_velocity_relative_m_s.tolist()
         rate = self.com_minus_imu_rate_m_s
-        rate[0] = float(self.com_velocity_relative_m_s[0]) - float(w[1] * r[2] - w[2] * r[1])
-        rate[1] = float(self.com_velocity_relative_m_s[1]) - float(w[2] * r[0] - w[0] * r[2])
-        rate[2] = float(self.com_velocity_relative_m_s[2]) - float(w[0] * r[1] - w[1] * r[0])
+        rate[0] = cx - (wy * rz - wz * ry)
+        rate[1] = cy - (wz * rx - wx * rz)
+        rate[2] = cz - (wx * ry - wy * rx)
 
     def _place_on_ground(self) -> None:
         """Base such that the soles' midpoint is at the configured xy, lowest sole on ground."""
@@ -145,21 +150,25 @@ class LegOdometry:
         """
         total = 0.0
         count = 0
-        estimate = self._estimate_m
-        estimate[:] = 0.0
         for i in (LEFT, RIGHT):
             if contacts.in_contact[i] and not contacts.touched_down[i]:
                 count += 1
                 total += contacts.support_weight[i]
         if count == 0:
+            self._estimate_m[:] = 0.0
             return
+        anchors, relative = self.anchor_in_world_m.tolist(), self._sole_relative_m.tolist()
+        ex = ey = ez = 0.0
         for i in (LEFT, RIGHT):
             if contacts.in_contact[i] and not contacts.touched_down[i]:
                 # Equal weights when every standing foot is at the lift-off force.
                 w = contacts.support_weight[i] / total if total > 0.0 else 1.0 / count
-                estimate[0] += w * float(self.anchor_in_world_m[i, 0] - self._sole_relative_m[i, 0])
-                estimate[1] += w * float(self.anchor_in_world_m[i, 1] - self._sole_relative_m[i, 1])
-                estimate[2] += w * float(self.anchor_in_world_m[i, 2] - self._sole_relative_m[i, 2])
+                a, r = anchors[i], relative[i]
+                ex += w * (a[0] - r[0])
+                ey += w * (a[1] - r[1])
+                ez += w * (a[2] - r[2])
+        estimate = self._estimate_m
+        estimate[0], estimate[1], estimate[2] = ex, ey, ez
         np.copyto(self.base_position_in_world_m, estimate)
 
     def _lighter_feet_follow(self, contacts: FootContacts) -> None:
@@ -170,16 +179,17 @@ class LegOdometry:
                 heaviest = max(heaviest, contacts.support_weight[i])
         if heaviest <= 0.0:
             return  # every standing foot at the lift-off force: nothing to prefer
-        base = self.base_position_in_world_m
+        base = self.base_position_in_world_m.tolist()
         for i in (LEFT, RIGHT):
             if not contacts.in_contact[i]:
                 continue
             gain = 1.0 - contacts.support_weight[i] / heaviest
             if gain <= 0.0:
                 continue
-            anchor, relative = self.anchor_in_world_m[i], self._sole_relative_m[i]
+            anchor = self.anchor_in_world_m[i]
+            a, r = anchor.tolist(), self._sole_relative_m[i].tolist()
             for k in range(3):
-                anchor[k] += gain * (float(base[k] + relative[k]) - float(anchor[k]))
+                anchor[k] = a[k] + gain * ((base[k] + r[k]) - a[k])
 
     def _write_outputs(self) -> None:
         """Every frame position = relative position + base; q gets the base translation."""

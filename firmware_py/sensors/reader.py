@@ -1,15 +1,18 @@
 """The firmware's CAN sensor reader: drains the bus each cycle into preallocated state.
 
 Once per control cycle :meth:`CanSensorReader.update` takes every frame that has arrived
-(``bus.recv(0)``, never waiting, at most ``max_frames_per_cycle``), checks it (CRC, layout,
-counter) and decodes the good ones into :class:`~firmware_py.sensors.state.CanSensorState`.
+(``bus.recv(0)``, never waiting, at most ``max_frames_per_cycle``; on the in-process virtual
+bus the same messages through :func:`~firmware_py.sensors.receiving.poller_for`'s shortcut),
+checks it (CRC, layout, counter) and decodes the good ones into
+:class:`~firmware_py.sensors.state.CanSensorState`.
 A frame that repeats its predecessor's counter is a frozen sensor's: counted and discarded,
 so a stuck sensor goes stale. :meth:`CanSensorReader.drain` is the runtime's ``SensorReader``
 stage: the same, then a copy into the ``RobotState.sensors`` it is given.
 
 Allocation: python-can allocates one ``can.Message`` (and its ``bytearray``) per received
 frame, freed when the next frame replaces it; the reader itself keeps nothing per frame or per
-cycle (numpy ``out=``, ``np.copyto``, preallocated scratch). Time is the cycle index passed in.
+cycle (values written into the state's arrays in place, ``np.copyto``). Time is the cycle
+index passed in.
 """
 
 from __future__ import annotations
@@ -20,6 +23,7 @@ import can
 import numpy as np
 
 from firmware_py.sensors.config import CanBusConfig, ReaderConfig, open_bus
+from firmware_py.sensors.receiving import poller_for
 from firmware_py.sensors.state import NEVER, CanSensorState
 from protocol.can import (
     COUNTER_MASK,
@@ -34,8 +38,8 @@ from protocol.can import (
     CanCrcError,
     CanFrameError,
     Sensor,
-    decoder_for,
-    value_count,
+    checker_for,
+    values_writer_for,
 )
 
 
@@ -80,12 +84,22 @@ class CanSensorReader:
         self._owns_bus = owns_bus
         self._budget = range(self.config.max_frames_per_cycle)
         self._stale_after = self.config.stale_after_cycles
-        # Per stream, in protocol.can.LAYOUTS order: layout, decoder, scratch, destination.
-        self._layouts = LAYOUTS
-        self._decoders = tuple(decoder_for(layout) for layout in LAYOUTS)
-        self._scratch = tuple(np.zeros(value_count(layout)) for layout in LAYOUTS)
+        # recv(0.0), or its equivalent without python-can's and queue.Queue's layers around it
+        # on the in-process virtual bus (see firmware_py.sensors.receiving).
+        self._poll = poller_for(bus)
+        # Per stream, in protocol.can.LAYOUTS order: layout, checker, values writer, destination.
         self._targets = tuple(self.state.target(layout) for layout in LAYOUTS)
-        self._stream_of_id = {aid: layout.stream for aid, layout in LAYOUT_BY_ID.items()}
+        # One lookup per frame: its ID -> (stream, layout, checker, values writer, destination).
+        self._stream_of_id = {
+            aid: (
+                layout.stream,
+                layout,
+                checker_for(layout),
+                values_writer_for(layout),
+                self._targets[layout.stream],
+            )
+            for aid, layout in LAYOUT_BY_ID.items()
+        }
 
     @classmethod
     def open(cls, bus_config: CanBusConfig, config: ReaderConfig | None = None) -> CanSensorReader:
@@ -95,39 +109,40 @@ class CanSensorReader:
     def update(self, cycle: int) -> int:
         """Drain the frames that arrived into ``state``; update ages at ``cycle``. Frames read."""
         count = 0
-        recv = self.bus.recv
+        poll, accept = self._poll, self._accept
         for _ in self._budget:
-            message = recv(0.0)
+            message = poll()
             if message is None:
                 break
-            self._accept(message, cycle)
+            accept(message, cycle)
             count += 1
         self.state.update_staleness(cycle, self._stale_after)
         return count
 
     def _accept(self, message: can.Message, cycle: int) -> None:
         state = self.state
-        stream = self._stream_of_id.get(message.arbitration_id)
+        entry = self._stream_of_id.get(message.arbitration_id)
         if (
-            stream is None
+            entry is None
             or message.is_extended_id
             or message.is_remote_frame
             or message.is_error_frame
         ):
             state.foreign_frames[0] += 1
             return
+        stream, layout, check, write_values, target = entry
         state.frames_received[stream] += 1
-        scratch = self._scratch[stream]
         try:
-            status = self._decoders[stream](self._layouts[stream], message.data, scratch)
+            raw = check(layout, message.data)
         except CanCrcError:
             state.crc_errors[stream] += 1
             return
         except CanFrameError:
             state.invalid_frames[stream] += 1
             return
+        status = raw[3]
         counter = status & COUNTER_MASK
-        last = int(state.last_counter[stream])
+        last = state.last_counter.item(stream)
         if last >= 0:
             if counter == last:
                 state.counter_repeats[stream] += 1
@@ -137,7 +152,8 @@ class CanSensorReader:
                 state.counter_jumps[stream] += 1
                 state.frames_lost[stream] += lost
         state.last_counter[stream] = counter
-        np.copyto(self._targets[stream], scratch)
+        # Checked and not a repeat: its values go straight to the state (no scratch copy).
+        write_values(layout, raw, target)
         state.last_good_cycle[stream] = cycle
         saturated = bool(status & SATURATED_BIT)
         state.saturated[stream] = saturated

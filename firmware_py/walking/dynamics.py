@@ -25,6 +25,7 @@ Sides are indexed 0 = right, 1 = left throughout.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -120,8 +121,7 @@ class DynamicsFeedforward:
         # The whole base wrench as if carried by one sole: the stance foot, or the right foot
         # in double support before the split.
         stance = 1 if support == 1 else 0
-        np.copyto(self.wrench[stance],
-                  np.linalg.solve(self.jacobians[stance][:, 0:6].T, self.tau[0:6]))
+        solve_into(self.jacobians[stance][:, 0:6].T, self.tau[0:6], self.wrench[stance])
         other = 1 - stance
         self.wrench[other].fill(0.0)
         self.force_share[stance], self.force_share[other] = 1.0, 0.0
@@ -140,46 +140,45 @@ class DynamicsFeedforward:
 
     def _cop_of(self, side: int, wrench: np.ndarray, out: np.ndarray) -> None:
         """CoP [m] on the sole plane of a wrench at sole ``side`` (the sole centre if unloaded)."""
-        p = self.sole_position[side]
-        fz = wrench[2]
+        # Python floats: the same IEEE double arithmetic as numpy scalars, without their cost.
+        px, py, _ = self.sole_position[side].tolist()
+        _, _, fz, mx, my, _ = wrench.tolist()
         if fz > 1e-6:
-            out[0] = p[0] - wrench[4] / fz
-            out[1] = p[1] + wrench[3] / fz
+            out[0] = px - my / fz
+            out[1] = py + mx / fz
         else:
-            out[0], out[1] = p[0], p[1]
+            out[0], out[1] = px, py
 
     def _split(self, first: int, second: int) -> None:
         """Share the total wrench (now all on ``first``) between both feet by its CoP."""
         total = self._total
         np.copyto(total, self.wrench[first])
-        pa, pb = self.sole_position[first], self.sole_position[second]
-        u = self.cop_dynamics_in_world
+        # Python floats throughout (bit for bit the numpy scalar arithmetic they replace).
+        fx, fy, fz, _, _, yaw_total = total.tolist()
+        pa, pb = self.sole_position[first].tolist(), self.sole_position[second].tolist()
+        u = self.cop_dynamics_in_world.tolist()
         share_b = cop_distance_share(u, pa, pb)
         ex, ey = pb[0] - pa[0], pb[1] - pa[1]
-        self.force_share[first], self.force_share[second] = 1.0 - share_b, share_b
+        shares = (1.0 - share_b, share_b)
+        self.force_share[first], self.force_share[second] = shares
         off_x = u[0] - (pa[0] + share_b * ex)
         off_y = u[1] - (pa[1] + share_b * ey)
         hx, hy = self.foot_half_extent_m
-        f = total[0:3]
-        yaw_total = total[5]
+        dx, dy = min(max(off_x, -hx), hx), min(max(off_y, -hy), hy)
         yaw_feet = 0.0
-        for side in (first, second):
-            share = self.force_share[side]
-            p = self.sole_position[side]
-            dx, dy = min(max(off_x, -hx), hx), min(max(off_y, -hy), hy)
+        for side, share, p in ((first, shares[0], pa), (second, shares[1], pb)):
             self.cop_target_in_world[side, 0] = p[0] + dx
             self.cop_target_in_world[side, 1] = p[1] + dy
+            w0, w1, w2 = share * fx, share * fy, share * fz
+            w5 = dx * w1 - dy * w0
             w = self.wrench[side]
-            w[0:3] = share * f
-            w[3] = dy * w[2]
-            w[4] = -dx * w[2]
-            w[5] = dx * w[1] - dy * w[0]
+            w[0], w[1], w[2], w[3], w[4], w[5] = w0, w1, w2, dy * w2, -dx * w2, w5
             # Yaw moment of this foot's force about the first sole (where ``total`` is).
             rx, ry = p[0] - pa[0], p[1] - pa[1]
-            yaw_feet += w[5] + rx * w[1] - ry * w[0]
+            yaw_feet += w5 + rx * w1 - ry * w0
         residual = yaw_total - yaw_feet
-        for side in (first, second):
-            self.wrench[side, 5] += self.force_share[side] * residual
+        for side, share in ((first, shares[0]), (second, shares[1])):
+            self.wrench[side, 5] += share * residual
 
     def ankle_cop_feedback(
         self,
@@ -208,7 +207,7 @@ class DynamicsFeedforward:
             tau_inout_nm[self.ankle_roll_index[side]] -= k * fz * sy
 
 
-def cop_distance_share(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float:
+def cop_distance_share(point: Sequence[float], a: Sequence[float], b: Sequence[float]) -> float:
     """Fraction in [0, 1] of the way from ``a`` to ``b`` (x, y) at which ``point`` projects."""
     ex, ey = b[0] - a[0], b[1] - a[1]
     length2 = ex * ex + ey * ey
@@ -216,3 +215,26 @@ def cop_distance_share(point: np.ndarray, a: np.ndarray, b: np.ndarray) -> float
         return 0.5
     share = ((point[0] - a[0]) * ex + (point[1] - a[1]) * ey) / length2
     return min(max(share, 0.0), 1.0) if math.isfinite(share) else 0.5
+
+
+def solve_into(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """``x`` with ``a x = b`` (square ``a``, vector ``b``) into ``out``; LinAlgError if ``a``
+    is singular.
+
+    The LAPACK solve (``gesv``) of :func:`numpy.linalg.solve` itself, called without that
+    function's checks, conversions and new result array (most of its cost for a 6 x 6
+    system): the same numbers. A singular system (or a non-finite input) leaves
+    a non-finite result and is then solved again by :func:`numpy.linalg.solve`, which
+    raises its LinAlgError (or returns what it returns) as before.
+    """
+    if _SOLVE1 is not None:
+        with np.errstate(invalid="ignore"):  # a singular system is judged below, not warned
+            _SOLVE1(a, b, signature="dd->d", out=out)
+        if math.isfinite(sum(out.tolist())):  # a non-finite entry makes the sum non-finite
+            return out
+    np.copyto(out, np.linalg.solve(a, b))
+    return out
+
+
+#: numpy.linalg.solve's gufunc for one right-hand side (private: without it, solve itself).
+_SOLVE1 = getattr(getattr(np.linalg, "_umath_linalg", None), "solve1", None)

@@ -38,12 +38,15 @@ from protocol.can.crc8 import crc8, frame_crc
 from protocol.can.errors import CanCrcError, CanEncodeError, CanFrameError, SlcanError
 from protocol.can.frames import (
     DecodedFrame,
+    RawFrame,
+    checker_for,
     decode,
     decoder_for,
     encode,
     encoder_for,
     layout_of,
     value_count,
+    values_writer_for,
 )
 from protocol.can.layout import (
     COUNTER_MASK,
@@ -91,9 +94,11 @@ __all__ = [
     "Field",
     "FrameKind",
     "FrameLayout",
+    "RawFrame",
     "Sensor",
     "SlcanError",
     "bus_load",
+    "checker_for",
     "crc8",
     "decode",
     "decoder_for",
@@ -104,4 +109,5 @@ __all__ = [
     "layout_of",
     "sensor_bus_load",
     "value_count",
+    "values_writer_for",
 ]

@@ -4,7 +4,10 @@
 a value beyond a field's range is clipped to the range and the frame's ``saturated`` bit set.
 ``decode_*_into`` check the whole frame (length, CRC, status bits, raw values) before they
 write the SI values into the caller's array, so a bad frame never changes the output; they
-return the status byte (counter in bits 0..3, see :mod:`protocol.can.layout`).
+return the status byte (counter in bits 0..3, see :mod:`protocol.can.layout`). They are
+``check_*_frame`` (every check; the raw fields and status, nothing written) then
+``*_values_into`` (the SI values of checked raw fields), which a reader that judges a frame's
+counter between the two calls uses separately.
 """
 
 from __future__ import annotations
@@ -146,22 +149,33 @@ def _check(layout: FrameLayout, data: Payload, reserved: int) -> tuple[int, int,
     return x, y, z, status
 
 
+def check_vector_frame(layout: FrameLayout, data: Payload) -> tuple[int, int, int, int]:
+    """Check a received 3-vector frame; its raw fields and status byte (nothing written)."""
+    return _check(layout, data, RESERVED_MASK | QUATERNION_INDEX_MASK)
+
+
+def vector_values_into(layout: FrameLayout, raw: tuple[int, int, int, int], out: FloatOut) -> None:
+    """The SI values of a checked 3-vector frame's ``raw`` fields into ``out[0..2]``."""
+    fields = layout.fields
+    out[0] = raw[0] * fields[0].lsb
+    out[1] = raw[1] * fields[1].lsb
+    out[2] = raw[2] * fields[2].lsb
+
+
 def decode_vector_into(layout: FrameLayout, data: Payload, out: FloatOut) -> int:
     """Check a 3-vector frame and write its SI values into ``out[0..2]``; the status byte."""
-    x, y, z, status = _check(layout, data, RESERVED_MASK | QUATERNION_INDEX_MASK)
-    fields = layout.fields
-    out[0] = x * fields[0].lsb
-    out[1] = y * fields[1].lsb
-    out[2] = z * fields[2].lsb
-    return status
+    raw = check_vector_frame(layout, data)
+    vector_values_into(layout, raw, out)
+    return raw[3]
 
 
-def decode_quaternion_into(layout: FrameLayout, data: Payload, out: FloatOut) -> int:
-    """Check an orientation frame and write the unit quaternion into ``out[0..3]`` (w, x, y, z)."""
-    a, b, c, status = _check(layout, data, RESERVED_MASK)
-    a *= QUATERNION_LSB
-    b *= QUATERNION_LSB
-    c *= QUATERNION_LSB
+def check_quaternion_frame(layout: FrameLayout, data: Payload) -> tuple[int, int, int, int]:
+    """Check a received orientation frame (its three components within the unit sphere);
+    its raw fields and status byte (nothing written)."""
+    raw = _check(layout, data, RESERVED_MASK)
+    a = raw[0] * QUATERNION_LSB
+    b = raw[1] * QUATERNION_LSB
+    c = raw[2] * QUATERNION_LSB
     sum_sq = a * a + b * b + c * c
     if sum_sq > 1.0 + _UNIT_SUM_TOLERANCE:
         raise CanFrameError(
@@ -170,11 +184,29 @@ def decode_quaternion_into(layout: FrameLayout, data: Payload, out: FloatOut) ->
             data=data,
             offset=0,
         )
+    return raw
+
+
+def quaternion_values_into(
+    layout: FrameLayout, raw: tuple[int, int, int, int], out: FloatOut
+) -> None:
+    """The unit quaternion of a checked orientation frame's ``raw`` fields into ``out[0..3]``
+    (w, x, y, z)."""
+    a = raw[0] * QUATERNION_LSB
+    b = raw[1] * QUATERNION_LSB
+    c = raw[2] * QUATERNION_LSB
+    sum_sq = a * a + b * b + c * c
     dropped = math.sqrt(max(0.0, 1.0 - sum_sq))
-    largest = (status & QUATERNION_INDEX_MASK) >> QUATERNION_INDEX_SHIFT
+    largest = (raw[3] & QUATERNION_INDEX_MASK) >> QUATERNION_INDEX_SHIFT
     # Write the three sent components around the one that was left out (no temporaries kept).
     out[0 if largest > 0 else 1] = a
     out[1 if largest > 1 else 2] = b
     out[2 if largest > 2 else 3] = c
     out[largest] = dropped
-    return status
+
+
+def decode_quaternion_into(layout: FrameLayout, data: Payload, out: FloatOut) -> int:
+    """Check an orientation frame and write the unit quaternion into ``out[0..3]`` (w, x, y, z)."""
+    raw = check_quaternion_frame(layout, data)
+    quaternion_values_into(layout, raw, out)
+    return raw[3]

@@ -1,7 +1,8 @@
 """One entry point per direction for every sensor frame, whatever its kind.
 
 ``encoder_for``/``decoder_for`` pick the allocation-light function of a layout once (for hot
-loops); ``encode``/``decode`` are the convenient, allocating forms for tools and tests.
+loops; ``checker_for``/``values_writer_for`` the decoder's two halves); ``encode``/``decode``
+are the convenient, allocating forms for tools and tests.
 """
 
 from __future__ import annotations
@@ -13,10 +14,14 @@ from protocol.can.codec import (
     FloatOut,
     Indexable,
     Payload,
+    check_quaternion_frame,
+    check_vector_frame,
     decode_quaternion_into,
     decode_vector_into,
     encode_quaternion_into,
     encode_vector_into,
+    quaternion_values_into,
+    vector_values_into,
 )
 from protocol.can.errors import CanFrameError
 from protocol.can.layout import (
@@ -30,20 +35,43 @@ from protocol.can.layout import (
 
 Encoder = Callable[[FrameLayout, Indexable, int, bytearray], bool]
 Decoder = Callable[[FrameLayout, Payload, FloatOut], int]
+RawFrame = tuple[int, int, int, int]
+"""A checked frame's three raw ``int16`` fields and its status byte."""
+Checker = Callable[[FrameLayout, Payload], RawFrame]
+ValuesWriter = Callable[[FrameLayout, RawFrame, FloatOut], None]
 
 
 def encoder_for(layout: FrameLayout) -> Encoder:
     """The ``encode_*_into`` function of ``layout``'s kind."""
-    if layout.kind is FrameKind.QUATERNION:
-        return encode_quaternion_into
-    return encode_vector_into
+    return _CODEC_OF_KIND[_kind(layout)][0]
 
 
 def decoder_for(layout: FrameLayout) -> Decoder:
     """The ``decode_*_into`` function of ``layout``'s kind."""
-    if layout.kind is FrameKind.QUATERNION:
-        return decode_quaternion_into
-    return decode_vector_into
+    return _CODEC_OF_KIND[_kind(layout)][1]
+
+
+def checker_for(layout: FrameLayout) -> Checker:
+    """The ``check_*_frame`` function of ``layout``'s kind (the decoder's checks alone)."""
+    return _CODEC_OF_KIND[_kind(layout)][2]
+
+
+def values_writer_for(layout: FrameLayout) -> ValuesWriter:
+    """The ``*_values_into`` function of ``layout``'s kind (the decoder's writes alone)."""
+    return _CODEC_OF_KIND[_kind(layout)][3]
+
+
+def _kind(layout: FrameLayout) -> bool:
+    """The key of ``_CODEC_OF_KIND``: is ``layout`` an orientation (quaternion) frame?"""
+    return layout.kind is FrameKind.QUATERNION
+
+
+#: Per kind (quaternion or not): encoder, decoder, checker, values writer.
+_CODEC_OF_KIND: dict[bool, tuple[Encoder, Decoder, Checker, ValuesWriter]] = {
+    True: (encode_quaternion_into, decode_quaternion_into, check_quaternion_frame,
+           quaternion_values_into),
+    False: (encode_vector_into, decode_vector_into, check_vector_frame, vector_values_into),
+}
 
 
 def value_count(layout: FrameLayout) -> int:

@@ -10,14 +10,19 @@ Speed matters (about 560 bytes per 200 Hz cycle): besides the classic 256-entry 
 65 536-entry table advances the register by two bytes per lookup, iterating over a native
 ``uint16`` view of the data. The register is kept byte-swapped on little-endian machines so that
 each step is one XOR and one index. Building the big table costs a few ms at import (it is the
-XOR of two 256-entry tables, since the CRC is linear) and about 2.5 MB of memory.
+XOR of two 256-entry tables, since the CRC is linear) and about 2.5 MB of memory. For
+``bytes`` and ``bytearray`` the words come from one ``struct`` unpack (an unpacker per length,
+made once) rather than a memoryview, its slice and its cast on every call.
 """
 
 from __future__ import annotations
 
+import struct
 import sys
+from collections.abc import Callable
 
 from protocol.dxl.constants import BytesLike
+from protocol.dxl.errors import DxlArgumentError
 
 POLYNOMIAL = 0x8005
 
@@ -71,13 +76,25 @@ def crc16(data: BytesLike, start: int = 0, end: int | None = None, crc: int = 0)
 
     ``data`` is any bytes-like object (bytes, bytearray, memoryview, numpy uint8 array); no copy
     is made. Returns the 16-bit CRC (put on the wire as ``crc & 0xFF, crc >> 8``).
+    An empty range (``end <= start``) leaves ``crc`` as it is; a range reaching outside the
+    data raises :class:`~protocol.dxl.errors.DxlArgumentError` naming it.
     """
-    view = memoryview(data)
-    if view.format != "B" or view.ndim != 1:
-        view = view.cast("B")
+    if type(data) is bytearray or type(data) is bytes:
+        stop = len(data) if end is None else end
+        if start >= 0 and stop <= len(data):
+            return _crc16_of_bytes(data, start, stop, crc)
+        view = memoryview(data)
+    else:
+        view = memoryview(data)
+        if view.format != "B" or view.ndim != 1:
+            view = view.cast("B")
     if end is None:
         end = len(view)
     count = end - start
+    if count > 0 and (start < 0 or end > len(view)):
+        raise DxlArgumentError(
+            f"CRC range [{start}:{end}] reaches outside the {len(view)} bytes of data"
+        )
     if count <= 0:
         return crc
     middle = start + (count & ~1)
@@ -92,6 +109,40 @@ def crc16(data: BytesLike, start: int = 0, end: int | None = None, crc: int = 0)
             crc = table[crc ^ word]
     if count & 1:
         crc = ((crc << 8) & 0xFF00) ^ BYTE_TABLE[(crc >> 8) ^ view[end - 1]]
+    return crc
+
+
+def _words(count: int) -> Callable[[BytesLike, int], tuple[int, ...]]:
+    """``unpack_from`` of ``count`` native-order ``uint16`` (what ``cast("H")`` iterates)."""
+    unpack = _WORD_UNPACKERS.get(count)
+    if unpack is None:
+        unpack = _WORD_UNPACKERS[count] = struct.Struct(f"={count}H").unpack_from
+    return unpack
+
+
+#: One unpacker per word count met (packets have a handful of fixed sizes).
+_WORD_UNPACKERS: dict[int, Callable[[BytesLike, int], tuple[int, ...]]] = {}
+
+
+def _crc16_of_bytes(data: bytes | bytearray, start: int, end: int, crc: int) -> int:
+    """:func:`crc16` of ``bytes``/``bytearray``: the words taken by one ``struct`` unpack
+    instead of a memoryview, its slice and its cast per call (the same words, the same CRC);
+    ``0 <= start`` and ``end <= len(data)``."""
+    count = end - start
+    if count <= 0:
+        return crc
+    table = WORD_TABLE
+    words = _words(count >> 1)(data, start)
+    if _LITTLE_ENDIAN:
+        reg = ((crc >> 8) | (crc << 8)) & 0xFFFF
+        for word in words:
+            reg = table[reg ^ word]
+        crc = ((reg >> 8) | (reg << 8)) & 0xFFFF
+    else:
+        for word in words:
+            crc = table[crc ^ word]
+    if count & 1:
+        crc = ((crc << 8) & 0xFF00) ^ BYTE_TABLE[(crc >> 8) ^ data[end - 1]]
     return crc
 
 

@@ -13,6 +13,7 @@ from firmware_py.estimation.com_filter import (
     VELOCITY,
     ComKalmanFilter,
     ComStateFilter,
+    clip_like_numpy,
     constant_acceleration_model,
 )
 from firmware_py.estimation.config import ComFilterConfig, EstimatorConfig
@@ -191,3 +192,40 @@ def test_shift_moves_the_position_and_leaves_velocity_and_acceleration() -> None
     # The next measurement agrees with the shifted position: no velocity kick.
     f.update(np.array([0.104, 0.198, 0.651]), zero, zero, None, OMEGA, DT)
     assert np.allclose(f.velocity_m_s, before[1], atol=1e-3)
+
+
+def _numpy_update(state: np.ndarray, p: np.ndarray, component: int, z: np.ndarray,
+                  variance: float, gate: float | None) -> None:
+    """The Kalman update written with numpy arrays: ``K = P_c / s``, ``x += K e``,
+    ``P -= K P_c`` (``e`` clipped to ``gate`` sigmas)."""
+    s = float(p[component, component]) + variance
+    gain = p[:, component : component + 1] / s
+    innovation = (z - state[component])[None, :]
+    if gate is not None:
+        innovation = np.clip(innovation, -gate * s**0.5, gate * s**0.5)
+    state += gain * innovation
+    p -= gain * p[component : component + 1, :]
+
+
+@pytest.mark.parametrize("columns", [1, 2])
+@pytest.mark.parametrize("gate", [None, 1.0])
+def test_the_update_is_the_numpy_update_bit_for_bit(columns: int, gate: float | None) -> None:
+    rng = np.random.default_rng(columns)
+    kf = ComKalmanFilter(columns, 100.0, (0.1, 0.2, 0.3))
+    kf.reset(rng.normal(size=columns))
+    state, covariance = kf.state.copy(), kf.covariance.copy()
+    for k in range(200):
+        kf.predict(DT)
+        state, covariance = kf.state.copy(), kf.covariance.copy()
+        component = (POSITION, ACCELERATION, VELOCITY)[k % 3]
+        z = rng.normal(size=columns) * (10.0 if k % 7 == 0 else 0.1)
+        kf.update(component, z, 0.01 + 0.001 * k, gate)
+        _numpy_update(state, covariance, component, z, 0.01 + 0.001 * k, gate)
+        assert np.array_equal(kf.state, state) and np.array_equal(kf.covariance, covariance)
+
+
+@pytest.mark.parametrize("value", [-2.0, -1.0, 0.5, 1.0, 3.0, math.inf, -math.inf, math.nan])
+def test_clip_like_numpy(value: float) -> None:
+    expected = float(np.clip(value, -1.0, 1.0))
+    got = clip_like_numpy(value, -1.0, 1.0)
+    assert got == expected or (math.isnan(got) and math.isnan(expected))

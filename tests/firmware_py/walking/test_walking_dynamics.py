@@ -8,7 +8,7 @@ import pytest
 
 from firmware_py.model import RobotModel
 from firmware_py.walking.config import AnkleConfig
-from firmware_py.walking.dynamics import DynamicsFeedforward, cop_distance_share
+from firmware_py.walking.dynamics import DynamicsFeedforward, cop_distance_share, solve_into
 
 UPRIGHT = np.array([0.0, 0.0, 0.0, 1.0])
 
@@ -94,3 +94,15 @@ def test_ankle_feedback_adds_pitch_and_roll_torque_against_the_cop_error(model) 
     assert tau[roll] - before[roll] == pytest.approx(0.5 * fz * 0.02, rel=1e-6)
     others = np.delete(np.arange(20), [pitch, roll])
     assert np.array_equal(tau[others], before[others])  # the unloaded left foot: nothing
+
+
+def test_solve_into_is_numpy_solve_and_raises_on_a_singular_system() -> None:
+    rng = np.random.default_rng(3)
+    out = np.empty(6)
+    for _ in range(20):
+        a, b = rng.normal(size=(6, 6)), rng.normal(size=6)
+        solve_into(a, b, out)
+        assert np.array_equal(out, np.linalg.solve(a, b))  # the same LAPACK call
+    singular = np.ones((6, 6))
+    with pytest.raises(np.linalg.LinAlgError):
+        solve_into(singular, np.ones(6), out)

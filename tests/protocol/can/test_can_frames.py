@@ -18,10 +18,12 @@ from protocol.can import (
     CanFrameError,
     FrameKind,
     FrameLayout,
+    checker_for,
     decode,
     decoder_for,
     encode,
     frame_crc,
+    values_writer_for,
 )
 from protocol.errors import ProtocolError
 
@@ -204,3 +206,28 @@ def test_ids_are_distinct_and_eleven_bit() -> None:
     ids = [layout.arbitration_id for layout in LAYOUTS]
     assert len(set(ids)) == len(ids) and all(0 <= i <= 0x7FF for i in ids)
     assert [layout.stream for layout in LAYOUTS] == list(range(len(LAYOUTS)))
+
+
+@SETTINGS
+@given(st.sampled_from(LAYOUTS), st.binary(min_size=0, max_size=10), counters)
+def test_checker_then_values_writer_is_the_decoder(
+    layout: FrameLayout, junk: bytes, counter: int
+) -> None:
+    """The reader's two halves (check, then write) agree with the one-call decoder: the same
+    values and status for a good frame, the same error for a bad one, nothing written then."""
+    good, _ = encode(layout, [0.1, -0.2, 0.3, 0.9][: 4 if layout.kind is not FrameKind.VECTOR3
+                                                   else 3], counter)
+    for payload in (good, junk):
+        whole = [math.nan] * 4
+        halves = [math.nan] * 4
+        try:
+            status = decoder_for(layout)(layout, payload, whole)
+        except (CanCrcError, CanFrameError) as error:
+            with pytest.raises(type(error)):
+                checker_for(layout)(layout, payload)
+            continue
+        raw = checker_for(layout)(layout, payload)
+        assert all(math.isnan(v) for v in halves)
+        values_writer_for(layout)(layout, raw, halves)
+        assert raw[3] == status
+        assert halves == whole

@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 import numpy as np
+import pytest
 from dynamixel_sdk import Protocol2PacketHandler
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from protocol.dxl.crc import BYTE_TABLE, crc16, crc16_bytewise
+from protocol.dxl.errors import DxlArgumentError
 
 
 def crc_bitwise(data: bytes, crc: int = 0) -> int:
@@ -62,3 +64,22 @@ def test_continuation(a: bytes, b: bytes) -> None:
     # No final XOR: the register after ``a`` continues into ``b`` (running Fast-reply CRCs).
     assert crc16(b, crc=crc16(a)) == crc16(a + b)
     assert crc16(a + b, len(a), crc=crc16(a)) == crc16(a + b)
+
+
+@settings(derandomize=True, deadline=None)
+@given(st.binary(max_size=64), st.integers(0, 70), st.integers(0, 70), st.integers(0, 0xFFFF))
+def test_bytes_and_views_give_the_same_crc(data: bytes, start: int, end: int, crc: int) -> None:
+    """bytes and bytearray take the struct-unpack path, other buffers the memoryview one:
+    every range inside the data (or empty) gives the byte-wise CRC, every range reaching past
+    its end the same clear error."""
+    buffers = (data, bytearray(data), memoryview(data), np.frombuffer(data, dtype=np.uint8))
+    if end > start and end > len(data):
+        for buffer in buffers:
+            with pytest.raises(DxlArgumentError, match=f"outside the {len(data)} bytes"):
+                crc16(buffer, start, end, crc)
+        return
+    expected = crc16_bytewise(data[start:end], crc)
+    assert crc16(data, start, end, crc) == expected
+    assert crc16(bytearray(data), start, end, crc) == expected
+    assert crc16(memoryview(data), start, end, crc) == expected
+    assert crc16(np.frombuffer(data, dtype=np.uint8), start, end, crc) == expected
