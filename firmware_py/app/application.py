@@ -162,6 +162,9 @@ class Application:
                 self.publisher.start()
             if threading.current_thread() is threading.main_thread():
                 restore = install_stop_signals(self.executive.safety)
+            line = self.backend.enter_realtime(self.config)  # after every other thread
+            if line is not None:
+                self.log(line)
             self.executive.run(max_cycles=self._max_cycles())
         finally:
             if restore is not None:

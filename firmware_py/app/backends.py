@@ -45,6 +45,10 @@ class SimBackend:
     def clock(self, config: AppConfig) -> Clock:
         return SimClock(config.run.period_ns, advance=self.advance)
 
+    def enter_realtime(self, config: AppConfig) -> str | None:
+        """Nothing in lockstep: simulated time needs no scheduling guarantees."""
+        return None
+
     #: Replies are instant in lockstep: reading at the start of the cycle costs nothing.
     request_ahead = False
 
@@ -71,8 +75,16 @@ class PortsBackend:
     request_ahead = True
 
     def clock(self, config: AppConfig) -> Clock:
-        self.lines.append(configure_realtime(config.realtime).message)
         return WallClock(config.run.period_ns, round(config.run.spin_s * 1e9))
+
+    def enter_realtime(self, config: AppConfig) -> str | None:
+        """The ``[realtime]`` settings for the calling thread (the loop's), just before the
+        loop: scheduling policy and CPU affinity are per thread on Linux and inherited by the
+        threads started later, so the telemetry publisher's thread and Zenoh's own, started
+        before, stay ordinary threads that the loop preempts (they inherited SCHED_FIFO and
+        the loop's CPU before: a subscriber connecting made the loop 37 ms late). The
+        operator's line."""
+        return configure_realtime(config.realtime).message
 
     def open(self, config: AppConfig, chains: Sequence[str]) -> tuple[list[Transport], float]:
         """Open every port; the reply margin widened for slow USB adapters [s].

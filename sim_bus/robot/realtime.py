@@ -7,11 +7,14 @@ on ``tcp_port + k``), and one loop (a thread with :meth:`RobotServer.start`, or 
 thread with :meth:`RobotServer.run`, which stops cleanly on SIGINT/SIGTERM). Each turn:
 
 1. the simulation is advanced to ``realtime_factor`` times the wall time since the start
-   (``time.monotonic_ns``), at most ``batch_steps`` 1 ms steps before the endpoints are served
-   again; when it falls behind by more than ``max_catchup_s`` the excess is dropped, not
-   replayed, and counted in ``skipped_steps`` (``sim_s`` / ``wall_s`` tell the achieved rate);
-2. bytes from a client are executed at once by the chain, against the state simulated up to
-   that instant, and the replies are sent back immediately (no wire-time hold);
+   (``time.monotonic_ns``), at most ``batch_steps`` 1 ms steps (default one) before the
+   endpoints are served again; when it falls behind by more than ``max_catchup_s`` the excess
+   is dropped, not replayed, and counted in ``skipped_steps`` (``sim_s`` / ``wall_s`` tell the
+   achieved rate);
+2. bytes from a client are executed at once by the chain, against the state of the last step
+   (at most one step old), and the replies are sent back immediately (no wire-time hold): a
+   request never waits for physics (a 1 ms step costs ~0.4 ms here; five of them before a
+   reply made the Sync Read answer in p50 3.3 ms, past a 5 ms cycle's read timeout);
 3. a partial packet is dropped after ``inter_byte_timeout_s`` of silence (dynamixel.md 1.1);
 4. ``select`` waits for bytes or for the next step that is due, at most ``poll_s``.
 
@@ -23,6 +26,7 @@ nobody outside can read. Tests that touch a served chain hold :attr:`RobotServer
 from __future__ import annotations
 
 import contextlib
+import gc
 import os
 import select
 import signal
@@ -50,7 +54,7 @@ class RobotServer:
         tcp_port: int = 0,
         can_pty: bool = True,
         realtime_factor: float = 1.0,
-        batch_steps: int = 5,
+        batch_steps: int = 1,
         max_catchup_s: float = 0.1,
         poll_s: float = 2e-3,
         inter_byte_timeout_s: float = 1.5e-3,
@@ -127,6 +131,12 @@ class RobotServer:
             self._wake()
 
         previous = {s: signal.signal(s, on_signal) for s in (signal.SIGINT, signal.SIGTERM)}
+        # The serving process's own loop: everything built so far (PyBullet, the models, the
+        # tables) into the collector's permanent generation, so that a full collection scans
+        # only what the loop made (one took 14-21 ms here, longer than a 5 ms cycle's reply
+        # window). Not in :meth:`start`: a thread must not change its host process's collector.
+        gc.collect()
+        gc.freeze()
         try:
             self.serve(duration_s)
         finally:
@@ -215,9 +225,9 @@ class RobotServer:
         self._by_fd = {f: n for n, e in self.endpoints.items() for f in e.read_fds()}
         if not data:
             return
-        now = time.monotonic_ns()
-        self._catch_up(now)
-        self._last_rx_ns[name] = now
+        # Executed at once against the last step's state (at most one step old): catching up
+        # first would hold the reply for a physics step, ~0.4 ms per chain on these machines.
+        self._last_rx_ns[name] = time.monotonic_ns()
         assert self.sim is not None
         with self.lock:
             replies = self.sim.chains[name].receive(data)

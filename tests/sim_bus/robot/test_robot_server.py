@@ -3,8 +3,10 @@ through python-can slcan on the CAN pty, clean termination."""
 
 from __future__ import annotations
 
+import gc
 import io
 import os
+import select
 import signal
 import socket
 import subprocess
@@ -122,3 +124,58 @@ def test_bad_options_are_refused() -> None:
         ServeOptions(realtime_factor=0.0)
     with pytest.raises(RobotSimError, match="duration"):
         ServeOptions(duration_s=-1.0)
+
+
+def _behind(server: RobotServer, seconds: float) -> None:
+    """Make the server's pacing ``seconds`` behind the wall clock (without running it)."""
+    assert server.sim is not None
+    server._t0_ns = time.monotonic_ns() - round(seconds * 1e9)
+    server._base_steps = server.sim.step_count
+
+
+def test_a_request_is_answered_from_the_last_step_without_stepping_first() -> None:
+    """A reply never waits for physics: with the simulation a whole second behind, the ping
+    is answered and no step has run (one turn of the loop for each readable endpoint)."""
+    server = RobotServer(kind="tcp", can_pty=False, seed=1)
+    try:
+        assert server.sim is not None
+        _behind(server, 1.0)
+        steps = server.sim.step_count
+        with serial.serial_for_url(dict(server.addresses)["arms"], timeout=0.0) as port:
+            port.write(build_ping(20))
+            parser, replies = StreamParser(), []
+            end = time.monotonic() + 5.0
+            while not replies and time.monotonic() < end:
+                ready, _, _ = select.select(list(server._by_fd), [], [], 0.05)
+                for fd in ready:
+                    server._on_readable(fd)
+                for endpoint in server.endpoints.values():
+                    endpoint.flush()
+                replies = [p for p in parser.feed(port.read(64)) if isinstance(p, Packet)]
+        assert replies and replies[0].dxl_id == 20
+        assert server.sim.step_count == steps
+    finally:
+        server.close()
+
+
+def test_the_loop_serves_the_endpoints_between_every_physics_step() -> None:
+    server = RobotServer(kind="tcp", can_pty=False, seed=1)
+    try:
+        assert server.sim is not None and server.batch_steps == 1
+        _behind(server, 1.0)
+        steps = server.sim.step_count
+        server._catch_up(time.monotonic_ns())
+        assert server.sim.step_count == steps + 1
+    finally:
+        server.close()
+
+
+def test_run_freezes_what_start_up_built_out_of_the_collectors_way() -> None:
+    gc.unfreeze()
+    server = RobotServer(kind="tcp", can_pty=False, seed=1)
+    try:
+        server.run(0.05)
+        assert gc.get_freeze_count() > 0
+    finally:
+        gc.unfreeze()
+        server.close()
