@@ -9,8 +9,9 @@
   with timeouts from the wire-time model at the rate and return delays read back;
 * :meth:`DxlBusMaster.read` — every chain's Sync Read request goes out first, then the
   replies are collected chain by chain (the chains' waits overlap; they share one deadline,
-  the longest chain's timeout from the start of the collection: a chain read after it has
-  passed takes only what has arrived); with ``request_ahead``
+  the longest chain's timeout from the start of the collection: a chain read before it waits
+  up to its own timeout, a chain read after it has passed takes only what has arrived); with
+  ``request_ahead``
   the requests already went out at the end of the previous cycle and only the replies are
   collected (the round trip then spans the wait between the two cycles);
 * :meth:`DxlBusMaster.write` — the command by its mode (never a motor write when read-only),
@@ -157,9 +158,13 @@ class DxlBusMaster:
         start_ns = now()
         deadline_ns = start_ns + self._read_window_ns
         for k, chain in enumerate(self.chains):
-            # The chain's own timeout while the shared deadline allows it, else only what has
-            # arrived (the chain then reads without a timeout: see ChainMaster).
-            within = deadline_ns - now() >= self._timeouts_ns[k]
+            # The chain's own timeout until the shared deadline has passed, then only what
+            # has arrived (the chain then reads without a timeout: see ChainMaster). A chain
+            # read just before the deadline may wait past it by up to its timeout; cutting it
+            # to "its timeout must still fit" gave every chain after the first one no wait at
+            # all (the window is the longest timeout), and a reply due a moment later was a
+            # timeout: against the served robot, 8-18 % of the arms chain's reads.
+            within = now() < deadline_ns
             chain.receive(None if within else 0.0)
             chains.round_trip_ns[k] = chain.round_trip_ns
             if chain.errors:

@@ -4,6 +4,7 @@ subscriber killed halfway."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import signal
@@ -93,15 +94,28 @@ SUBSCRIBER = textwrap.dedent(
 from collections.abc import Callable  # noqa: E402 - only this helper needs it
 
 
-def pinned(cpu: int) -> Callable[[], None]:
-    """Run the child on one CPU (the simulator and the runtime each get their own core)."""
+def pinned(cpu: int, fifo_priority: int | None = None) -> Callable[[], None]:
+    """Run the child on one CPU (the simulator and the runtime each get their own core), with
+    SCHED_FIFO at ``fifo_priority`` where the machine permits it (as on the robot's computer)."""
     cpus = sorted(os.sched_getaffinity(0))
 
     def pin() -> None:
         if len(cpus) >= 2:
             os.sched_setaffinity(0, {cpus[cpu]})
+        if fifo_priority is not None:
+            with contextlib.suppress(OSError):
+                os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(fifo_priority))
 
     return pin
+
+
+def realtime_config(path: Path, cpu: int) -> Path:
+    """A ``strider run`` config: the loop thread on one CPU with SCHED_FIFO and locked memory
+    (each refused with a line, and the run goes on, where not permitted)."""
+    cpus = sorted(os.sched_getaffinity(0))
+    core = cpus[cpu] if len(cpus) >= 2 else cpus[0]
+    path.write_text(f"[realtime]\nfifo_priority = 50\ncpus = [{core}]\nlock_memory = true\n")
+    return path
 
 
 def read_endpoints(process: subprocess.Popen[str]) -> dict[str, str]:
@@ -111,6 +125,9 @@ def read_endpoints(process: subprocess.Popen[str]) -> dict[str, str]:
         lines.append(line.strip())
     return dict(line.split(" ", 1) for line in lines)
 
+
+#: The opt-in real-time run: this long at 200 Hz [s], the subscriber killed halfway.
+REALTIME_RUN_S = float(os.environ.get("STRIDER_REALTIME_SECONDS", "60"))
 
 #: The served robot must answer the three chains' Sync Reads this fast (p90 of the slowest
 #: chain, requests every 5 ms) for a 5 ms cycle to be possible at all.
@@ -154,8 +171,12 @@ def emulator_latency_ms(endpoints: dict[str, str], cycles: int = 200) -> float:
     reason="real-time run against a served robot: opt-in with STRIDER_REALTIME_TESTS=1 (on a "
     "shared 2-core VM the served robot's stalls make it a measurement of the machine)",
 )
-def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfway() -> None:
-    """Skipped (with the figure) where the served robot itself is too slow for 200 Hz."""
+def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfway(
+    tmp_path: Path,
+) -> None:
+    """Issue 6's must-show: a minute at 200 Hz over ptys, at least 99.9 % of the cycles on
+    time, a telemetry subscriber killed halfway. Skipped (with the figure) where the served
+    robot itself is too slow for 200 Hz."""
     import zenoh
 
     from firmware_py.telemetry.zenoh_config import zenoh_config
@@ -163,14 +184,15 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
     port = free_port()
     endpoint = f"tcp/127.0.0.1:{port}"
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    server_cmd = [*STRIDER, "sim", "serve", "--robot", "--pty", "--can-pty", "--duration", "45"]
+    server_cmd = [*STRIDER, "sim", "serve", "--robot", "--pty", "--can-pty", "--duration",
+                  str(REALTIME_RUN_S + 30)]
     with subprocess.Popen(
         server_cmd,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
         env=env,
-        preexec_fn=pinned(0),
+        preexec_fn=pinned(0, fifo_priority=40),
     ) as server:
         try:
             endpoints = read_endpoints(server)
@@ -182,7 +204,8 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
                 )
             ports = ",".join(endpoints[name] for name in ("right_leg", "left_leg", "arms"))
             run_cmd = [*STRIDER, "run", "--port", ports, "--can", f"slcan:{endpoints['can']}"]
-            run_cmd += ["--duration", "5", "--zenoh-listen", endpoint, "--json"]
+            run_cmd += ["--config", str(realtime_config(tmp_path / "realtime.toml", 1))]
+            run_cmd += ["--duration", str(REALTIME_RUN_S), "--zenoh-listen", endpoint, "--json"]
             records: list[bytes] = []
             with subprocess.Popen(
                 run_cmd,
@@ -190,7 +213,6 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
                 stderr=subprocess.PIPE,
                 text=True,
                 env=env,
-                preexec_fn=pinned(1),
             ) as runner:
                 time.sleep(1.0)  # start-up of the buses
                 watcher = subprocess.Popen(
@@ -203,10 +225,10 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
                         "strider/strider/telemetry",
                         lambda sample: records.append(bytes(sample.payload.to_bytes())),
                     )
-                    time.sleep(2.0)
+                    time.sleep(REALTIME_RUN_S / 2 - 1.0)
                     watcher.kill()  # a subscriber dies halfway through the run
                     watcher.wait(DEADLINE_S)
-                    out, err = runner.communicate(timeout=DEADLINE_S)
+                    out, err = runner.communicate(timeout=REALTIME_RUN_S + DEADLINE_S)
         finally:
             server.send_signal(signal.SIGTERM)
             server.communicate(timeout=DEADLINE_S)
@@ -223,6 +245,7 @@ def test_real_time_run_on_the_served_robot_stands_with_a_subscriber_killed_halfw
         )
     assert runner.returncode == 0, err
     assert "STAND@" in summary["safety_transitions"] and summary["final_state"] == "OFF"
+    assert summary["deadline_miss_percent"] <= 0.1, err  # at least 99.9 % on time
     assert not summary["fault"], summary["fault"]
     schema = TelemetrySchema()
     decoded = np.frombuffer(

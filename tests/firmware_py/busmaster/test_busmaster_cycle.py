@@ -196,7 +196,8 @@ class RecordingTransport:
 
 
 def test_the_chains_share_one_read_deadline() -> None:
-    """A chain read once the first chain's window is used up takes only what has arrived."""
+    """A chain read before the shared deadline (the longest timeout from the start of the
+    collection) waits up to its own timeout; a chain read after it takes what has arrived."""
     robot = EmulatedRobot(held=True)
     wires = [RecordingTransport(t) for t in robot.transports]
     clock = {"ns": 0, "step": 0}
@@ -208,14 +209,12 @@ def test_the_chains_share_one_read_deadline() -> None:
     bus = DxlBusMaster(robot.description, wires, now_ns)
     bus.start()
     state = RobotState.create(20, 3)
-    for step_ns, expected in ((0, "own"), (250_000, "zero")):
-        clock["step"] = step_ns  # every look at the clock: this much later
+    own = tuple(chain.read_timeout_s for chain in bus.chains)
+    # Per look at the clock: standing still (lockstep), 0.25 ms (the later chains are read
+    # with less than their own timeout left, but before the deadline), 1.5 ms (past it).
+    for step_ns, expected in ((0, own), (250_000, own), (1_500_000, (own[0], 0.0, 0.0))):
+        clock["step"] = step_ns
         for wire in wires:
             wire.timeouts.clear()
         bus.read(state.joints, state.chains, 0)
-        first, second, third = (wire.timeouts[0] for wire in wires)
-        assert first == bus.chains[0].read_timeout_s
-        if expected == "own":  # the clock stands still (lockstep): every chain its own timeout
-            assert (second, third) == (bus.chains[1].read_timeout_s, bus.chains[2].read_timeout_s)
-        else:  # 0.25 ms per clock read: chain 2 is read with less than its timeout left
-            assert (second, third) == (0.0, 0.0)
+        assert tuple(wire.timeouts[0] for wire in wires) == expected, step_ns
