@@ -21,6 +21,10 @@ from protocol.errors import ProtocolError
 from protocol.telemetry import TelemetrySchema, TimeBase, json_schemas, peek_header
 from protocol.telemetry.json_schema import SCHEMA_MESSAGE, TELEMETRY_MESSAGE
 
+#: Records are written out a chunk at a time: a recorder killed mid-run loses at most this
+#: much of its last records (256 KiB: about 1 s of 200 Hz telemetry; :mod:`host.recovery`).
+CHUNK_SIZE = 256 * 1024
+
 
 class TelemetryMcapWriter:
     """One MCAP file of ``key``'s records. ``metadata`` is written with the first record."""
@@ -33,7 +37,7 @@ class TelemetryMcapWriter:
             self._file = self.path.open("wb")
         except OSError as exc:
             raise RecordingError(f"{self.path}: cannot write: {exc.strerror}") from None
-        self._writer = Writer(self._file, compression=CompressionType.ZSTD)
+        self._writer = Writer(self._file, compression=CompressionType.ZSTD, chunk_size=CHUNK_SIZE)
         self._writer.start(profile=fmt.PROFILE, library=fmt.LIBRARY)
         self.schema: TelemetrySchema | None = None
         self.time_base: TimeBase | None = None

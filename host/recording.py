@@ -4,13 +4,14 @@ The raw channel (``message_encoding`` :data:`~host.mcap_format.RAW_ENCODING`) is
 of truth: its schema is the schema description record and its messages are the records'
 bytes as published. :func:`load_recording` gives all of it at once, with the records also as
 one numpy structured array (one row per record) for plots; :func:`iter_raw` streams the raw
-records for replay.
+records for replay. A file its recorder never finished (killed: no summary) is read front to
+back up to where it breaks off (:mod:`host.recovery`).
 """
 
 from __future__ import annotations
 
 import struct
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import BinaryIO
@@ -18,9 +19,12 @@ from typing import BinaryIO
 import numpy as np
 from mcap.exceptions import McapError
 from mcap.reader import McapReader, make_reader
+from mcap.records import Channel, Schema
+from mcap.summary import Summary
 
 from host import mcap_format as fmt
 from host.errors import RecordingError
+from host.recovery import Unfinished, read_unfinished
 from protocol.errors import ProtocolError
 from protocol.telemetry import TelemetrySchema, check
 
@@ -33,6 +37,7 @@ class RawChannel:
     key: str
     schema: TelemetrySchema
     description: bytes
+    channel_id: int = 0
 
 
 @dataclass
@@ -44,6 +49,8 @@ class Recording:
     raw: list[bytes]
     records: np.ndarray
     metadata: dict[str, dict[str, str]] = field(default_factory=dict)
+    #: None for a finished file; else the operator's line on what an unfinished one held.
+    unfinished: str | None = None
 
     @property
     def schema(self) -> TelemetrySchema:
@@ -73,17 +80,22 @@ def _reader(path: Path, f: BinaryIO) -> McapReader:
         raise RecordingError(f"{path}: not an MCAP file ({exc})") from None
 
 
-def _raw_channel(path: Path, reader: McapReader) -> RawChannel:
+def _summary(path: Path, reader: McapReader) -> Summary | None:
+    """The file's summary, or None for an unfinished file (read as a stream instead)."""
     try:
-        summary = reader.get_summary()
-    except McapError as exc:
-        raise RecordingError(f"{path}: not a readable MCAP file ({exc})") from None
-    if summary is None:
-        raise RecordingError(f"{path}: MCAP file without a summary (unfinished recording?)")
-    for channel in summary.channels.values():
+        return reader.get_summary()
+    except (McapError, struct.error):
+        return None
+
+
+def _raw_channel(path: Path, schemas: Mapping[int, Schema],
+                 channels: Iterable[Channel]) -> RawChannel:
+    """The raw records' channel among ``channels`` and its schema description."""
+    channels = list(channels)
+    for channel in channels:
         if channel.message_encoding != fmt.RAW_ENCODING:
             continue
-        schema_record = summary.schemas.get(channel.schema_id)
+        schema_record = schemas.get(channel.schema_id)
         if schema_record is None or schema_record.encoding != fmt.DESCRIPTION_ENCODING:
             raise RecordingError(f"{path}: channel {channel.topic} has no schema description")
         try:
@@ -91,30 +103,51 @@ def _raw_channel(path: Path, reader: McapReader) -> RawChannel:
         except ProtocolError as exc:
             raise RecordingError(f"{path}: channel {channel.topic}: {exc}") from None
         key = channel.topic.removesuffix("/raw")
-        return RawChannel(channel.topic, key, schema, bytes(schema_record.data))
-    encodings = sorted({c.message_encoding for c in summary.channels.values()})
+        return RawChannel(channel.topic, key, schema, bytes(schema_record.data), channel.id)
+    encodings = sorted({c.message_encoding for c in channels})
     raise RecordingError(
         f"{path}: no channel with message encoding {fmt.RAW_ENCODING!r} (found {encodings}); "
         "was it written by strider record with this schema version?"
     )
 
 
+def _checked(path: Path, channel: RawChannel, data: bytes, sequence: int) -> bytes:
+    try:
+        check(channel.schema, data)
+    except ProtocolError as exc:
+        raise RecordingError(f"{path}: {channel.topic} message {sequence}: {exc}") from None
+    return data
+
+
+def _unfinished(path: Path) -> tuple[RawChannel, list[bytes], Unfinished]:
+    """The raw records an unfinished file holds up to where it breaks off."""
+    with _open(path) as f:
+        found = read_unfinished(path, f)
+    if not found.channels:
+        raise RecordingError(f"{path}: not a readable MCAP file: no channel before it breaks "
+                             f"off ({found.reason})")
+    channel = _raw_channel(path, found.schemas, found.channels.values())
+    raw = [_checked(path, channel, bytes(m.data), m.sequence)
+           for m in found.messages_of(channel.channel_id)]
+    return channel, raw, found
+
+
 def iter_raw(path: str | Path) -> Iterator[tuple[RawChannel, bytes]]:
-    """The raw records of ``path`` in log-time order, each checked against the schema."""
+    """The raw records of ``path`` in log-time order, each checked against the schema (an
+    unfinished file's up to where it breaks off, in the order written)."""
     path = Path(path)
     with _open(path) as f:
         reader = _reader(path, f)
-        channel = _raw_channel(path, reader)
+        summary = _summary(path, reader)
+        if summary is None:
+            channel, raw, _ = _unfinished(path)
+            for data in raw:
+                yield channel, data
+            return
+        channel = _raw_channel(path, summary.schemas, summary.channels.values())
         try:
             for _, _, message in reader.iter_messages(topics=[channel.topic]):
-                data = bytes(message.data)
-                try:
-                    check(channel.schema, data)
-                except ProtocolError as exc:
-                    raise RecordingError(
-                        f"{path}: {channel.topic} message {message.sequence}: {exc}"
-                    ) from None
-                yield channel, data
+                yield channel, _checked(path, channel, bytes(message.data), message.sequence)
         except McapError as exc:
             raise RecordingError(f"{path}: damaged MCAP file ({exc})") from None
 
@@ -123,17 +156,29 @@ def read_metadata(path: str | Path) -> dict[str, dict[str, str]]:
     """Every metadata record of ``path``, by name (a later record of one name wins)."""
     path = Path(path)
     with _open(path) as f:
+        reader = _reader(path, f)
+        if _summary(path, reader) is None:
+            f.seek(0)
+            return read_unfinished(path, f).metadata
         try:
-            return {m.name: dict(m.metadata) for m in _reader(path, f).iter_metadata()}
+            return {m.name: dict(m.metadata) for m in reader.iter_metadata()}
         except McapError as exc:
             raise RecordingError(f"{path}: damaged MCAP file ({exc})") from None
 
 
 def load_recording(path: str | Path) -> Recording:
-    """All raw records of ``path``, checked, and the metadata."""
+    """All raw records of ``path``, checked, and the metadata. An unfinished file (no
+    summary: its recorder was killed) gives what it holds up to where it breaks off, with
+    :attr:`Recording.unfinished` saying so."""
     path = Path(path)
     with _open(path) as f:
-        channel = _raw_channel(path, _reader(path, f))
-    raw = [data for _, data in iter_raw(path)]
+        summary = _summary(path, _reader(path, f))
+    if summary is None:
+        channel, raw, found = _unfinished(path)
+        metadata, unfinished = found.metadata, found.note(len(raw))
+    else:
+        channel = _raw_channel(path, summary.schemas, summary.channels.values())
+        raw = [data for _, data in iter_raw(path)]
+        metadata, unfinished = read_metadata(path), None
     records = np.frombuffer(b"".join(raw), dtype=channel.schema.dtype).copy()
-    return Recording(path, channel, raw, records, read_metadata(path))
+    return Recording(path, channel, raw, records, metadata, unfinished)

@@ -27,6 +27,8 @@ def run(args: argparse.Namespace) -> int:
     from host.recording import load_recording
 
     recording = load_recording(args.file)
+    if recording.unfinished is not None:
+        print(f"warning: {recording.unfinished}", file=sys.stderr)
     gait = nominal_gait(recording, args.nominal_single_support, args.nominal_double_support)
     paths = make_plots(recording, args.out, gait)
     human = sys.stderr if args.json else sys.stdout
