@@ -122,7 +122,7 @@ def _checked(path: Path, channel: RawChannel, data: bytes, sequence: int) -> byt
 def _unfinished(path: Path) -> tuple[RawChannel, list[bytes], Unfinished]:
     """The raw records an unfinished file holds up to where it breaks off."""
     with _open(path) as f:
-        found = read_unfinished(path, f)
+        found = read_unfinished(path, f, lambda c: c.message_encoding == fmt.RAW_ENCODING)
     if not found.channels:
         raise RecordingError(f"{path}: not a readable MCAP file: no channel before it breaks "
                              f"off ({found.reason})")
@@ -159,7 +159,7 @@ def read_metadata(path: str | Path) -> dict[str, dict[str, str]]:
         reader = _reader(path, f)
         if _summary(path, reader) is None:
             f.seek(0)
-            return read_unfinished(path, f).metadata
+            return read_unfinished(path, f, lambda channel: False).metadata
         try:
             return {m.name: dict(m.metadata) for m in reader.iter_metadata()}
         except McapError as exc:

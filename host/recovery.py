@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import struct
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import BinaryIO
@@ -23,7 +24,7 @@ from mcap.stream_reader import StreamReader
 #: What a stream read raises where a file breaks off: a record or chunk cut short, zeros past
 #: the end of what was written, a chunk whose compressed data ends early.
 _BREAK_ERRORS: tuple[type[BaseException], ...] = (
-    McapError, struct.error, EOFError, ValueError, zlib.error, MemoryError
+    McapError, struct.error, EOFError, ValueError, zlib.error
 )
 try:  # the ZSTD chunks' decompressor, when installed (mcap's ZSTD support needs it)
     import zstandard
@@ -58,18 +59,25 @@ class Unfinished:
                 f"cleanly); {records} records read up to where it breaks off ({self.reason})")
 
 
-def read_unfinished(path: Path, f: BinaryIO) -> Unfinished:
-    """Every whole record of the open file ``f`` from its start (see the module docstring)."""
+def read_unfinished(path: Path, f: BinaryIO,
+                    keep: Callable[[Channel], bool] = lambda channel: True) -> Unfinished:
+    """Every whole record of the open file ``f`` from its start (see the module docstring);
+    the messages only of the channels ``keep`` accepts (a channel record comes before its
+    messages), so that a long recording's other channels are not held in memory."""
     found = Unfinished(path)
+    kept: set[int] = set()
     reader = StreamReader(f, record_size_limit=RECORD_SIZE_LIMIT)
     try:
         for record in reader.records:
             if isinstance(record, Message):
-                found.messages.append(record)
+                if record.channel_id in kept:
+                    found.messages.append(record)
             elif isinstance(record, Schema):
                 found.schemas[record.id] = record
             elif isinstance(record, Channel):
                 found.channels[record.id] = record
+                if keep(record):
+                    kept.add(record.id)
             elif isinstance(record, Metadata):
                 found.metadata[record.name] = dict(record.metadata)
             elif isinstance(record, Footer):
