@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import struct
 import sys
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 
 from protocol.dxl.constants import BytesLike
 from protocol.dxl.errors import DxlArgumentError
@@ -82,7 +82,12 @@ def crc16(data: BytesLike, start: int = 0, end: int | None = None, crc: int = 0)
     if type(data) is bytearray or type(data) is bytes:
         stop = len(data) if end is None else end
         if start >= 0 and stop <= len(data):
-            return _crc16_of_bytes(data, start, stop, crc)
+            # One struct unpack of the words instead of a memoryview, its slice and its cast.
+            count = stop - start
+            if count <= 0:
+                return crc
+            last = data[stop - 1] if count & 1 else -1
+            return _advance(_words(count >> 1)(data, start), crc, last)
         view = memoryview(data)
     else:
         view = memoryview(data)
@@ -98,17 +103,23 @@ def crc16(data: BytesLike, start: int = 0, end: int | None = None, crc: int = 0)
     if count <= 0:
         return crc
     middle = start + (count & ~1)
+    return _advance(view[start:middle].cast("H"), crc, view[end - 1] if count & 1 else -1)
+
+
+def _advance(words: Iterable[int], crc: int, last: int) -> int:
+    """The register after the native-order ``uint16`` ``words`` (two bytes per lookup) and,
+    if ``last >= 0``, that one odd byte."""
     table = WORD_TABLE
     if _LITTLE_ENDIAN:
         reg = ((crc >> 8) | (crc << 8)) & 0xFFFF
-        for word in view[start:middle].cast("H"):
+        for word in words:
             reg = table[reg ^ word]
         crc = ((reg >> 8) | (reg << 8)) & 0xFFFF
     else:
-        for word in view[start:middle].cast("H"):
+        for word in words:
             crc = table[crc ^ word]
-    if count & 1:
-        crc = ((crc << 8) & 0xFF00) ^ BYTE_TABLE[(crc >> 8) ^ view[end - 1]]
+    if last >= 0:
+        crc = ((crc << 8) & 0xFF00) ^ BYTE_TABLE[(crc >> 8) ^ last]
     return crc
 
 
@@ -122,28 +133,6 @@ def _words(count: int) -> Callable[[BytesLike, int], tuple[int, ...]]:
 
 #: One unpacker per word count met (packets have a handful of fixed sizes).
 _WORD_UNPACKERS: dict[int, Callable[[BytesLike, int], tuple[int, ...]]] = {}
-
-
-def _crc16_of_bytes(data: bytes | bytearray, start: int, end: int, crc: int) -> int:
-    """:func:`crc16` of ``bytes``/``bytearray``: the words taken by one ``struct`` unpack
-    instead of a memoryview, its slice and its cast per call (the same words, the same CRC);
-    ``0 <= start`` and ``end <= len(data)``."""
-    count = end - start
-    if count <= 0:
-        return crc
-    table = WORD_TABLE
-    words = _words(count >> 1)(data, start)
-    if _LITTLE_ENDIAN:
-        reg = ((crc >> 8) | (crc << 8)) & 0xFFFF
-        for word in words:
-            reg = table[reg ^ word]
-        crc = ((reg >> 8) | (reg << 8)) & 0xFFFF
-    else:
-        for word in words:
-            crc = table[crc ^ word]
-    if count & 1:
-        crc = ((crc << 8) & 0xFF00) ^ BYTE_TABLE[(crc >> 8) ^ data[end - 1]]
-    return crc
 
 
 def crc16_bytewise(data: BytesLike, crc: int = 0) -> int:
