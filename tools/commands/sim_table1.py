@@ -114,8 +114,17 @@ def render(table: SimTable1) -> str:
     else:
         lines.append(f"fixed timing survives {table.fixed_max_survived_n:.0f} N and falls at "
                      f"{table.fixed_fall_force_n:.0f} N (bisection, {c.tolerance_n:g} N)")
+        lines.append(_at_fixed_fall(table))
     lines.append(f"RMS CoP error: {RMS_COP_DEFINITION}")
     return "\n".join(lines)
+
+
+def _at_fixed_fall(table: SimTable1) -> str:
+    """The line on both timings at fixed timing's fall level."""
+    cells = table.at_fixed_fall
+    verdict = "survives it" if table.optimized_survives_fixed_fall else "does NOT survive it"
+    return (f"at {table.fixed_fall_force_n:.0f} N: fixed {_text(cells['fixed'])}, optimized "
+            f"{_text(cells['optimized'])}: optimized timing {verdict}")
 
 
 def to_json(table: SimTable1) -> dict[str, object]:
@@ -141,6 +150,11 @@ def to_json(table: SimTable1) -> dict[str, object]:
     for k, key in enumerate(keys):
         ratio = table.ratio(k)
         out[f"optimized_over_fixed_{key}"] = None if math.isnan(ratio) else ratio
+    for name, x in table.at_fixed_fall.items():
+        out[f"{name}_at_fixed_fall_rms_cop_error_m"] = x.rms_cop_error_m
+        out[f"{name}_at_fixed_fall_fell"] = x.fell
+        out[f"{name}_at_fixed_fall_walks"] = x.walks
+    out["optimized_survives_fixed_fall_force"] = table.optimized_survives_fixed_fall
     out["paper_optimized_over_fixed_no_push"] = PAPER_RATIO["no_push"]
     out["paper_optimized_over_fixed_push_50n"] = PAPER_RATIO["push_50n"]
     return out

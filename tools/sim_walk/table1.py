@@ -5,7 +5,9 @@ several phases of step 3's single support and with several seeds; a cell is the 
 error (:data:`~tools.sim_walk.referee.RMS_COP_DEFINITION`) over the walks that survived, with
 the count of those that fell (the paper's NaN is a cell where every walk fell). Then the push
 level at which fixed timing starts to fall, by bisection: fixed timing *survives* a force when
-every (phase, seed) walk of the table survives it. Walks run in ``jobs`` worker processes
+every (phase, seed) walk of the table survives it; and both timings at that level (the fixed
+walks are the bisection's own at it, the optimized ones are run there): the paper's claim is
+that optimized timing survives what makes fixed timing fall. Walks run in ``jobs`` worker processes
 (each its own PyBullet), in a fixed order, so the table is deterministic.
 """
 
@@ -89,6 +91,14 @@ class SimTable1:
     fixed_max_survived_n: float
     fixed_fall_force_n: float
     walks: tuple[WalkOutcome, ...]
+    #: ``fixed`` and ``optimized`` at ``fixed_fall_force_n`` (empty when it is not finite).
+    at_fixed_fall: dict[str, TableCell] = field(default_factory=dict)
+
+    @property
+    def optimized_survives_fixed_fall(self) -> bool | None:
+        """Whether every optimized walk survived fixed timing's fall level (None: no level)."""
+        optimized = self.at_fixed_fall.get("optimized")
+        return None if optimized is None else optimized.fell == 0
 
     def ratio(self, column: int) -> float:
         """optimized / fixed RMS CoP error of a column (NaN if either has no survivor)."""
@@ -170,15 +180,28 @@ def fixed_bracket(runner: Runner) -> tuple[float, float, list[WalkOutcome]]:
     return low, high, seen
 
 
+def at_fixed_fall(runner: Runner, fall_n: float, fixed_walks: Sequence[WalkOutcome]
+                  ) -> tuple[dict[str, TableCell], list[WalkOutcome]]:
+    """Both timings' cells at fixed timing's fall level ``fall_n`` [N] (the fixed walks
+    given, the optimized ones run), and the optimized walks."""
+    if not math.isfinite(fall_n) or fall_n <= 0.0:
+        return {}, []
+    fixed = [w for w in fixed_walks if w.timing == "fixed" and w.force_n == fall_n]
+    optimized = runner.batch("optimized", [fall_n])
+    return {"fixed": cell(fall_n, fixed), "optimized": cell(fall_n, optimized)}, optimized
+
+
 def walks_needed(config: SimTableConfig) -> int:
-    """Walks of the table's columns (the bisection adds a batch per step)."""
+    """Walks of the table's columns and of optimized timing at the fixed fall level (the
+    bisection adds a batch per step)."""
     per_force = len(config.phases) * config.seeds
-    return 2 * (config.seeds + len(config.levels_n) * per_force)
+    return 2 * (config.seeds + len(config.levels_n) * per_force) + per_force
 
 
-def make_table1(config: SimTableConfig, progress: Progress | None = None) -> SimTable1:
-    """Run the table (see the module docstring)."""
-    runner = Runner(config, progress)
+def make_table1(config: SimTableConfig, progress: Progress | None = None,
+                runner: Runner | None = None) -> SimTable1:
+    """Run the table (see the module docstring); ``runner`` replaces the process pool."""
+    runner = runner if runner is not None else Runner(config, progress)
     try:
         forces = (0.0, *config.levels_n)
         rows, walks = {}, []
@@ -187,6 +210,7 @@ def make_table1(config: SimTableConfig, progress: Progress | None = None) -> Sim
             walks += batch
             rows[timing] = tuple(cell(f, [w for w in batch if w.force_n == f]) for f in forces)
         survived, fall, seen = fixed_bracket(runner)
+        at_fall, more = at_fixed_fall(runner, fall, seen)
     finally:
         runner.close()
-    return SimTable1(config, forces, rows, survived, fall, tuple(walks + seen))
+    return SimTable1(config, forces, rows, survived, fall, tuple(walks + seen + more), at_fall)

@@ -1,0 +1,65 @@
+"""``strider sim table1``'s table, bisection and fall-level column, on a scripted runner (no
+walk: each timing falls at and above a force threshold)."""
+
+from __future__ import annotations
+
+import math
+
+from tools.commands.sim_table1 import render, to_json
+from tools.sim_walk.table1 import Runner, SimTableConfig, WalkOutcome, make_table1
+
+
+class ScriptedRunner(Runner):
+    """Walks that fall at ``falls_from_n[timing]`` and above; RMS grows with the force."""
+
+    def __init__(self, config: SimTableConfig, falls_from_n: dict[str, float]) -> None:
+        self.config, self.progress, self.pool = config, None, None
+        self.falls_from_n = falls_from_n
+        self.batches: list[tuple[str, tuple[float, ...]]] = []
+
+    def batch(self, timing, forces):
+        forces = tuple(forces)
+        self.batches.append((timing, forces))
+        c = self.config
+        return [WalkOutcome(timing, f, p, s, f >= self.falls_from_n[timing], 11,
+                            0.05 + f * 1e-4, 0.6)
+                for f in forces for p in (c.phases if f > 0.0 else (0.0,))
+                for s in range(c.seeds)]
+
+
+CONFIG = SimTableConfig(tolerance_n=10.0, max_force_n=200.0, jobs=1)
+
+
+def test_both_timings_are_reported_at_the_level_where_fixed_timing_starts_to_fall() -> None:
+    runner = ScriptedRunner(CONFIG, {"fixed": 130.0, "optimized": 160.0})
+    table = make_table1(CONFIG, runner=runner)
+    assert table.fixed_max_survived_n < 130.0 <= table.fixed_fall_force_n
+    assert table.fixed_fall_force_n - table.fixed_max_survived_n <= CONFIG.tolerance_n
+    fall = table.fixed_fall_force_n
+    assert runner.batches[-1] == ("optimized", (fall,))  # run at exactly the fall level
+    assert table.at_fixed_fall["fixed"].fell == table.at_fixed_fall["fixed"].walks == 2
+    assert table.at_fixed_fall["optimized"].fell == 0
+    assert table.optimized_survives_fixed_fall is True
+    out = to_json(table)
+    assert out["optimized_survives_fixed_fall_force"] is True
+    assert out["optimized_at_fixed_fall_fell"] == 0 and out["fixed_at_fixed_fall_fell"] == 2
+    assert math.isclose(out["optimized_at_fixed_fall_rms_cop_error_m"], 0.05 + fall * 1e-4)
+    assert f"at {fall:.0f} N" in render(table) and "optimized timing survives it" in render(table)
+
+
+def test_an_optimized_fall_at_that_level_is_reported_as_such() -> None:
+    table = make_table1(CONFIG, runner=ScriptedRunner(CONFIG, {"fixed": 130.0,
+                                                               "optimized": 120.0}))
+    assert table.optimized_survives_fixed_fall is False
+    assert table.at_fixed_fall["optimized"].rms_cop_error_m is None
+    assert "does NOT survive it" in render(table)
+    assert to_json(table)["optimized_survives_fixed_fall_force"] is False
+
+
+def test_without_a_finite_fall_level_there_is_no_such_column() -> None:
+    runner = ScriptedRunner(CONFIG, {"fixed": math.inf, "optimized": math.inf})
+    table = make_table1(CONFIG, runner=runner)
+    assert math.isinf(table.fixed_fall_force_n) and table.at_fixed_fall == {}
+    assert table.optimized_survives_fixed_fall is None
+    assert all(timing == "fixed" for timing, _ in runner.batches[2:])
+    assert to_json(table)["optimized_survives_fixed_fall_force"] is None
