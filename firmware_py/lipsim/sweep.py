@@ -6,6 +6,12 @@ optimized timing, and compared with the oracle (:mod:`~firmware_py.lipsim.oracle
 physical limit of the model. Bisection assumes survival is monotone in the force (a walker
 that survives F survives every smaller force); the result is the largest force seen to
 survive, within ``tolerance_n``. Phases are bin centres, ``(j + 0.5) / phases``.
+
+Each cell also records where each walker's fall is detected at the smallest force seen to fail
+(:func:`fall_site`): in the pushed single support itself, or a phase or more later. The fall
+criterion is sound, not complete (:mod:`~firmware_py.lipsim.fall`), so the walk may have been
+doomed a little earlier than that; still, it tells a walker that loses the step being pushed
+from one that gets through it and cannot recover in a later one.
 """
 
 from __future__ import annotations
@@ -17,10 +23,13 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from firmware_py.lip.footsteps import make_footstep_plan
-from firmware_py.lip.reference import make_dcm_reference
+from firmware_py.lip.reference import PhaseKind, make_dcm_reference
 from firmware_py.lipsim.config import Push, Timing, WalkConfig
 from firmware_py.lipsim.oracle import oracle_max_force, oracle_model
-from firmware_py.lipsim.walker import simulate_walk
+from firmware_py.lipsim.walker import WalkResult, simulate_walk
+
+_SITE_KIND = {PhaseKind.SINGLE: "S", PhaseKind.DOUBLE: "D", PhaseKind.REST: "R",
+              PhaseKind.TRANSFER: "T"}
 
 
 @dataclass(frozen=True, slots=True)
@@ -52,13 +61,16 @@ class SweepConfig:
 
 @dataclass(frozen=True, slots=True)
 class SweepCell:
-    """One cell: forces [N] (multiply by the duration for the impulse [N s])."""
+    """One cell: forces [N] (multiply by the duration for the impulse [N s]), and where each
+    walker's fall is detected just above its limit (:func:`fall_site`; "" if it never fell)."""
 
     direction_deg: float
     phase: float
     fixed_max_force_n: float
     optimized_max_force_n: float
     oracle_max_force_n: float
+    fixed_fall_site: str = ""
+    optimized_fall_site: str = ""
 
 
 @dataclass(frozen=True)
@@ -83,6 +95,12 @@ class SweepResult:
         values = [getattr(c, f"{method}_max_force_n") for c in self.cells]
         grid = np.array(values).reshape(self.config.directions, self.config.phases)
         return grid * self.config.duration_s
+
+    def fall_site_grid(self, method: str) -> list[list[str]]:
+        """``(directions, phases)`` fall sites of fixed|optimized (:func:`fall_site`)."""
+        sites = [getattr(c, f"{method}_fall_site") for c in self.cells]
+        count = self.config.phases
+        return [sites[i: i + count] for i in range(0, len(sites), count)]
 
     def sagittal_rows(self) -> list[int]:
         """Rows of the +x and -x directions."""
@@ -113,6 +131,21 @@ def survival_bracket(walk: WalkConfig, direction_rad: float, step: int, phase: f
     return low, high
 
 
+def fall_site(result: WalkResult, step: int) -> str:
+    """The phase in which a walk's fall was detected, relative to the pushed ``step`` (1-based).
+
+    ``S0`` is the pushed single support, ``D0`` the double support after it, ``S1`` the next
+    single support and so on (``R`` at rest); "" if the walk survived, "?" if it stopped
+    short of the plan without a detected fall.
+    """
+    if result.survived:
+        return ""
+    if not result.fell:
+        return "?"
+    phase = result.reference.phases[int(result.phase_index[-1])]
+    return f"{_SITE_KIND[phase.kind]}{phase.step - step}"
+
+
 def max_survivable_force(walk: WalkConfig, direction_rad: float, step: int, phase: float,
                          duration_s: float, high_n: float, tolerance_n: float) -> float:
     """The largest force [N] in ``[0, high_n]`` the walk is seen to survive (0 if none)."""
@@ -130,13 +163,17 @@ def sweep_cell(config: SweepConfig, direction_deg: float, phase: float) -> Sweep
     # The walkers cannot beat the physical limit; the oracle is a lower bound of it, so
     # bracket a little above it (a walker still surviving there reports the bracket).
     high = min(config.max_force_n, 1.25 * oracle.max_force_n + 4.0 * config.tolerance_n)
-    limits = {
-        timing: max_survivable_force(replace(walk, timing=timing), direction, config.step,
-                                     phase, config.duration_s, high, config.tolerance_n)
-        for timing in (Timing.FIXED, Timing.OPTIMIZED)
-    }
+    limits: dict[Timing, float] = {}
+    sites: dict[Timing, str] = {}
+    for timing in (Timing.FIXED, Timing.OPTIMIZED):
+        timed = replace(walk, timing=timing)
+        survived, fell = survival_bracket(timed, direction, config.step, phase,
+                                          config.duration_s, high, config.tolerance_n)
+        limits[timing] = max(survived, 0.0)
+        sites[timing] = "" if math.isinf(fell) else fall_site(simulate_walk(timed, [Push(
+            fell, direction, config.duration_s, step=config.step, phase=phase)]), config.step)
     return SweepCell(direction_deg, phase, limits[Timing.FIXED], limits[Timing.OPTIMIZED],
-                     oracle.max_force_n)
+                     oracle.max_force_n, sites[Timing.FIXED], sites[Timing.OPTIMIZED])
 
 
 def _cell_task(args: tuple[SweepConfig, float, float]) -> SweepCell:

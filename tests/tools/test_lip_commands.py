@@ -92,4 +92,7 @@ def test_sweep_json_and_heat_maps(capsys: pytest.CaptureFixture[str], tmp_path: 
     assert 0.0 < fixed <= opt + 4.0 and opt <= oracle + 4.0
     assert out["optimized_over_fixed_sagittal_mean"] == pytest.approx(opt / fixed)
     assert isinstance(out["optimized_over_oracle_goal_met"], bool)
+    for method in ("fixed", "optimized"):
+        site = out[f"{method}_fall_site"][0][0]  # the walkers fall at the bracket's top
+        assert site[0] in "SDR" and site[1:].isdigit()
     assert png.read_bytes()[:8] == PNG_MAGIC

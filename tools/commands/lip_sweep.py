@@ -70,6 +70,14 @@ def run(args: argparse.Namespace) -> int:
         print(head, file=human)
         for direction, row in zip(result.directions_deg, grid, strict=True):
             print(f"{direction:>17g} " + "".join(fmt.format(v) for v in row), file=human)
+    sites = {m: result.fall_site_grid(m) for m in ("fixed", "optimized")}
+    for method in ("fixed", "optimized"):
+        print(f"{method} timing: where its fall is detected just above its limit (S0 the pushed "
+              "single support, D0 the double support after it, S1 the next one, ...)",
+              file=human)
+        print(head, file=human)
+        for direction, row in zip(result.directions_deg, sites[method], strict=True):
+            print(f"{direction:>17g} " + "".join(f"{v or '-':>7}" for v in row), file=human)
     sag, orc = summary.optimized_over_fixed_sagittal_mean, summary.optimized_over_oracle_mean
     print(f"optimized / fixed, sagittal cells: mean {sag:.2f} (min "
           f"{summary.optimized_over_fixed_sagittal_min:.2f}); goal >= {SAGITTAL_GOAL}: "
@@ -85,6 +93,7 @@ def run(args: argparse.Namespace) -> int:
             "fixed_max_impulse_ns": grids["fixed"].tolist(),
             "optimized_max_impulse_ns": grids["optimized"].tolist(),
             "oracle_max_impulse_ns": grids["oracle"].tolist(),
+            "fixed_fall_site": sites["fixed"], "optimized_fall_site": sites["optimized"],
             "optimized_over_fixed_sagittal_goal": SAGITTAL_GOAL,
             "optimized_over_oracle_goal": ORACLE_GOAL,
             "optimized_over_fixed_sagittal_goal_met": bool(sag >= SAGITTAL_GOAL),

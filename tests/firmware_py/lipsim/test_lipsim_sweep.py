@@ -7,9 +7,10 @@ import math
 import numpy as np
 import pytest
 
-from firmware_py.lipsim.config import Timing, WalkConfig
+from firmware_py.lipsim.config import Push, Timing, WalkConfig
 from firmware_py.lipsim.sweep import (
     SweepConfig,
+    fall_site,
     max_survivable_force,
     ratio_grid,
     run_sweep,
@@ -17,6 +18,7 @@ from firmware_py.lipsim.sweep import (
     survival_bracket,
 )
 from firmware_py.lipsim.table import TableConfig, make_table1
+from firmware_py.lipsim.walker import simulate_walk
 
 
 def test_tiny_sweep_grid_and_its_ratios() -> None:
@@ -35,6 +37,22 @@ def test_tiny_sweep_grid_and_its_ratios() -> None:
         float(np.mean(opt / fixed)))
     assert summary.optimized_over_oracle_mean == pytest.approx(float(np.mean(opt / oracle)))
     assert summary.optimized_over_fixed_sagittal_min <= summary.optimized_over_fixed_sagittal_mean
+    for method in ("fixed", "optimized"):
+        sites = result.fall_site_grid(method)
+        assert len(sites) == 2 and all(len(row) == 2 for row in sites)
+        # Every cell was bracketed below its fall force, so each records where it fell.
+        assert all(site[0] in "SD" and site[1:].isdigit() for row in sites for site in row)
+
+
+def test_fall_site_names_the_phase_relative_to_the_pushed_step() -> None:
+    fixed = WalkConfig(timing=Timing.FIXED)
+    assert fall_site(simulate_walk(fixed, [Push(400.0, 0.0, 0.1, step=3, phase=0.5)]), 3) == "S0"
+    assert fall_site(simulate_walk(fixed, [Push(50.0, 0.0, 0.1, step=3, phase=0.5)]), 3) == ""
+    # A late forward push just above the optimized walker's limit: it steps at once and gets
+    # through the pushed step, and the fall is detected in the next step's double support.
+    optimized = WalkConfig(timing=Timing.OPTIMIZED)
+    late = simulate_walk(optimized, [Push(216.0, 0.0, 0.1, step=3, phase=0.95)])
+    assert late.step_durations_s[2] < 0.6 and fall_site(late, 3) == "D1"
 
 
 def test_bisection_brackets_the_fall_within_the_tolerance() -> None:
