@@ -25,6 +25,13 @@ class CycleStats:
         self.compute_ns = np.zeros(capacity, dtype=np.int64)
         self.round_trip_ns = np.zeros((capacity, chain_count), dtype=np.int64)
         self.bus_read_ns = np.zeros(capacity, dtype=np.int64)
+        self._chain_count = chain_count
+        self._views = tuple(
+            memoryview(a.reshape(-1))
+            for a in (self.period_error_ns, self.compute_ns, self.round_trip_ns, self.bus_read_ns)
+        )
+        self._bound_round_trips: np.ndarray | None = None
+        self._round_trips: memoryview | None = None
         self.count = 0
         self.overruns = 0
         self.skipped_periods = 0
@@ -38,10 +45,20 @@ class CycleStats:
         i = self.count % self.capacity
         if self.count == 0:
             self.first_wake_ns = timing.wake_ns
-        self.period_error_ns[i] = timing.period_ns - self.period_ns
-        self.compute_ns[i] = compute_ns
-        self.round_trip_ns[i] = chains.round_trip_ns
-        self.bus_read_ns[i] = bus_read_ns
+        views = self._views  # memoryviews: element stores and a byte copy, numpy's values
+        views[0][i] = timing.period_ns - self.period_ns
+        views[1][i] = compute_ns
+        source = chains.round_trip_ns
+        if source is not self._bound_round_trips:  # the state's arrays are never rebound
+            self._bound_round_trips = source
+            usable = source.dtype == np.int64 and source.shape == (self._chain_count,)
+            self._round_trips = memoryview(source) if usable and source.flags.c_contiguous else None
+        if self._round_trips is not None:
+            width = self._chain_count
+            views[2][i * width : (i + 1) * width] = self._round_trips
+        else:
+            self.round_trip_ns[i] = source
+        views[3][i] = bus_read_ns
         self.count += 1
         self.overruns = timing.overruns
         self.skipped_periods = timing.skipped_total

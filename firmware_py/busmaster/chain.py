@@ -6,9 +6,11 @@ per-cycle methods only fill them (the protocol's hot-path encoder and decoder). 
 * :meth:`ChainMaster.send_request` flushes stale input and sends the prebuilt Sync Read (the
   master sends every chain's request before reading any reply, so the chains' waits overlap);
 * :meth:`ChainMaster.receive` reads the replies within the wire-time timeout (more bytes if
-  stuffing made them longer), decodes them and copies the raw values, statuses and ERR bytes
-  into the :class:`~firmware_py.busmaster.frame.JointFrame` at its joints' places; this
-  cycle's ``errors``, ``timeouts``, ``alerts`` (status packets) and ``round_trip_ns``;
+  stuffing made them longer) and decodes the raw values, statuses and ERR bytes into the
+  :class:`~firmware_py.busmaster.frame.JointFrame` at its joints' places (straight into the
+  frame's arrays when the chain's joints are consecutive, else copied there); this cycle's
+  ``fresh`` motors, ``errors``, ``timeouts``, ``alerts`` (status packets) and
+  ``round_trip_ns``;
 * :meth:`ChainMaster.read_hardware_error` — one Read of a motor's Hardware Error Status, when
   the frame says it newly reports the alert bit;
 * :meth:`ChainMaster.write` queues what the command mode asks (see its docstring), written
@@ -34,7 +36,7 @@ from protocol.dxl import (
     build_read,
     build_sync_write,
 )
-from protocol.dxl.constants import ERROR_ALERT_BIT, PACKET_START
+from protocol.dxl.constants import PACKET_START
 from protocol.telemetry.codes import CommandMode
 from protocol.transport import Transport
 
@@ -70,9 +72,28 @@ class ChainMaster:
         self.frame = frame
         ids = layout.ids
         n = len(ids)
+        self.motor_count = n
         block = layout.block
         self.request = SyncReadRequest(block.address, block.length, ids)
-        self.decoder = self.request.decoder(layout.fields)
+        self.joint_indices = layout.joint_indices
+        self.slot = joint_slot(self.joint_indices)
+        self._scattered = not isinstance(self.slot, slice)
+        if not self._scattered:  # consecutive joints: decoded straight into the frame's places
+            at = self.slot
+            self.decoder = SyncReadDecoder(
+                ids,
+                block.length,
+                layout.fields,
+                out={
+                    "position": frame.position_raw[at],
+                    "velocity": frame.velocity_raw[at],
+                    "current": frame.current_raw[at],
+                },
+                status_out=frame.status[at],
+                error_out=frame.error[at],
+            )
+        else:
+            self.decoder = self.request.decoder(layout.fields)
         self.reply_size = self.request.reply_size
         self.read_timeout_s = timing.reply_timeout_s(
             len(self.request.packet), self.reply_size, baud_bps, replies=n
@@ -97,9 +118,8 @@ class ChainMaster:
             SyncReadDecoder((m.dxl_id,), 1, (Field("status", 0, 1, False),)) for m in layout.motors
         )
         self._hes_rx = bytearray(64)
-        self.joint_indices = layout.joint_indices
-        self.slot = joint_slot(self.joint_indices)
         values = self.decoder.values
+        # Scattered joints: the decoder's own arrays are copied into the frame's places.
         self._copies = (
             (values["position"], frame.position_raw),
             (values["velocity"], frame.velocity_raw),
@@ -107,21 +127,21 @@ class ChainMaster:
             (self.decoder.status, frame.status),
             (self.decoder.error, frame.error),
         )
-        if isinstance(self.slot, slice):  # contiguous joints: copy into persistent views
-            self._copies = tuple((src, dst[self.slot]) for src, dst in self._copies)
         self._goal = np.zeros(n, dtype=np.int64)
+        self._goal_source: np.ndarray | None = None  # the goals array _goal_view is a view of
+        self._goal_view = self._goal
         # Outgoing packets of one cycle: the (stuffed) goal Sync Write, torque on or off with
         # zero goals, the Sync Read request.
         capacity = 2 * (len(self._goal_zero) + n) + 2 * len(self._torque_on)
         self._tx = bytearray(capacity + len(self.request.packet))
         self._tx_view = memoryview(self._tx)
         self._tx_len = 0
-        self._bits = np.zeros(n, dtype=np.uint8)
         self.torque_on = False
         self._off_sent = False
         self._sent_ns = 0
         self.round_trip_ns = 0
         self.errors = self.timeouts = self.alerts = 0
+        self.fresh = 0  # motors with fresh data in the last receive
 
     # --- read -------------------------------------------------------------------------------
     def _queue(self, packet: bytes | memoryview) -> None:
@@ -196,12 +216,9 @@ class ChainMaster:
         else:
             self.timeouts = status.tobytes().count(MotorStatus.TIMEOUT)
             self.errors = n - fresh - self.timeouts
-        np.bitwise_and(self.decoder.error, ERROR_ALERT_BIT, out=self._bits)
-        self.alerts = int(np.count_nonzero(self._bits))
-        if isinstance(self.slot, slice):
-            for src, view in self._copies:
-                np.copyto(view, src)
-        else:
+        self.fresh = fresh
+        self.alerts = self.decoder.alerts
+        if self._scattered:  # else the decoder wrote the frame's places
             for src, dst in self._copies:
                 dst[self.slot] = src
         self.round_trip_ns = self._now_ns() - self._sent_ns
@@ -241,10 +258,13 @@ class ChainMaster:
                 self.torque_on = False
                 self._off_sent = True
             return
-        if isinstance(self.slot, slice):
-            values = goal_raw[self.slot]
+        if self._scattered:
+            values = goal_raw.take(self.slot, out=self._goal)  # np.take without its wrapper
+        elif goal_raw is self._goal_source:  # the frame's goals, every cycle: one view of them
+            values = self._goal_view
         else:
-            values = np.take(goal_raw, self.slot, out=self._goal)
+            values = self._goal_view = goal_raw[self.slot]
+            self._goal_source = goal_raw
         self._queue(self._goal_encoder.encode(values))
         if mode == CommandMode.CURRENT and not self.torque_on:
             self._queue(self._torque_on)

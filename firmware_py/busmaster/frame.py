@@ -18,6 +18,7 @@ Error Status must be read (:meth:`JointFrame.alerts_to_read`); healthy replies c
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -56,9 +57,10 @@ class JointFrame:
         if [m.joint_index for m in motors] != list(range(n)):
             raise ValueError("the chains' motors must cover the joints 0..n-1 once each")
         self.joint_count = n
-        self.position_raw = np.zeros(n, dtype=np.int64)
-        self.velocity_raw = np.zeros(n, dtype=np.int64)
-        self.current_raw = np.zeros(n, dtype=np.int64)
+        # The raw values as the rows of one block, so that the common cycle converts all
+        # three with one subtraction and one multiplication.
+        self._raw = np.zeros((3, n), dtype=np.int64)
+        self.position_raw, self.velocity_raw, self.current_raw = self._raw
         self.status = np.full(n, _TIMEOUT, dtype=np.uint8)
         self.error = np.zeros(n, dtype=np.uint8)
         direction = np.array([m.direction for m in motors], dtype=np.float64)
@@ -72,19 +74,61 @@ class JointFrame:
         self._negative_limit_raw = -self._limit_raw
         self._ticks = np.zeros(n, dtype=np.int64)
         self._si = np.zeros(n)
+        self._offset3 = np.zeros((3, n), dtype=np.int64)  # the zero offsets, then zeros
+        self._offset3[0] = self._zero
+        self._scale3 = np.stack([self._position_scale, self._velocity_scale, self._current_scale])
+        self._ticks3 = np.zeros((3, n), dtype=np.int64)
+        self._si3 = np.zeros((3, n))
+        self._si_rows = tuple(memoryview(row) for row in self._si3)
+        # The joint state the short path last wrote: its SI arrays as memoryviews (None: not
+        # float64 and contiguous), and whether its ``missing`` (and ``_fresh``) are known to
+        # be all 0 (all True) since, and its ``error_flags`` all 0.
+        self._bound: JointState | None = None
+        self._joint_rows: tuple[memoryview, ...] | None = None
+        self._none_missing = False
+        self._flags_clear = False
         self._fresh = np.zeros(n, dtype=bool)
         self._flag = np.zeros(n, dtype=bool)
         self._alert = np.zeros(n, dtype=bool)
         self._bits = np.zeros(n, dtype=np.uint8)
         self._hes_known = np.zeros(n, dtype=bool)
         self.hardware_error_status = np.zeros(n, dtype=np.uint8)
+        self._hes_clear = True  # hardware_error_status all 0 and _hes_known all False
         self.motor_errors = np.zeros(n, dtype=np.uint32)
         self.motor_timeouts = np.zeros(n, dtype=np.uint32)
         self._goal = np.zeros(n)
         self.goal_raw = np.zeros(n, dtype=np.int64)
 
-    def convert(self, joints: JointState) -> None:
-        """The cycle's raw values into ``joints`` (SI, in place), ``missing`` and the counts."""
+    def convert(self, joints: JointState, all_fresh: bool = False) -> None:
+        """The cycle's raw values into ``joints`` (SI, in place), ``missing`` and the counts.
+
+        ``all_fresh``: every motor's status is OK or ALERT this cycle (the chains' counts say
+        so); the statuses then need no look and every value is written (the same numbers).
+        """
+        if joints is not self._bound:
+            self._bind(joints)
+        if all_fresh:
+            # (ticks - zero, velocity, current) * scales: numpy's element-wise numbers, in one
+            # subtraction and one multiplication, then byte copies into the joint state.
+            np.subtract(self._raw, self._offset3, out=self._ticks3)
+            np.multiply(self._ticks3, self._scale3, out=self._si3)
+            rows = self._joint_rows
+            if rows is not None:
+                for destination, source in zip(rows, self._si_rows, strict=True):
+                    destination[:] = source
+            else:
+                for destination, source in zip(
+                    (joints.position_rad, joints.velocity_rad_s, joints.current_a),
+                    self._si3,
+                    strict=True,
+                ):
+                    np.copyto(destination, source)
+            if not self._none_missing:
+                self._fresh.fill(True)
+                joints.missing.fill(0)
+                self._none_missing = True
+            return
+        self._none_missing = False
         status, fresh, flag = self.status, self._fresh, self._flag
         np.equal(status, _OK, out=fresh)
         np.equal(status, _ALERT, out=flag)
@@ -104,6 +148,25 @@ class JointFrame:
         np.logical_not(fresh, out=flag)
         np.copyto(joints.missing, flag, casting="unsafe")
 
+    def _bind(self, joints: JointState) -> None:
+        """Memoryviews of ``joints``' SI arrays (never rebound) for the short path."""
+        arrays = (joints.position_rad, joints.velocity_rad_s, joints.current_a)
+        usable = all(
+            a.dtype == np.float64 and a.shape == (self.joint_count,) and a.flags.c_contiguous
+            for a in arrays
+        )
+        self._joint_rows = tuple(memoryview(a) for a in arrays) if usable else None
+        self._bound = joints
+        self._none_missing = self._flags_clear = False
+
+    def error_flags_into(self, joints: JointState) -> None:
+        """Every joint's Hardware Error Status into ``joints.error_flags`` (a copy, skipped
+        while both are known to be all 0)."""
+        if self._hes_clear and self._flags_clear and joints is self._bound:
+            return
+        np.copyto(joints.error_flags, self.hardware_error_status)
+        self._flags_clear = self._hes_clear and joints is self._bound
+
     def alerts_to_read(self) -> np.ndarray:
         """Joints (bool per joint) that newly report the alert bit; healthy replies clear.
 
@@ -117,22 +180,35 @@ class JointFrame:
         np.logical_and(flag, self._fresh, out=flag)
         np.copyto(self.hardware_error_status, 0, where=flag)
         np.copyto(self._hes_known, False, where=flag)
+        self._hes_clear = False  # not known to be all clear: the next clear fills again
         np.logical_not(self._hes_known, out=flag)
         np.logical_and(flag, self._alert, out=flag)
         return flag
+
+    def clear_hardware_errors(self) -> None:
+        """:meth:`alerts_to_read` for a cycle whose every reply was fresh and without the
+        alert bit: every joint's Hardware Error Status is cleared, none is to be read."""
+        if not self._hes_clear:
+            self.hardware_error_status.fill(0)
+            self._hes_known.fill(False)
+            self._hes_clear = True
 
     def set_hardware_error(self, joint: int, status: int, known: bool) -> None:
         """Store joint ``joint``'s Hardware Error Status (``known``: read again if not)."""
         self.hardware_error_status[joint] = status
         self._hes_known[joint] = known
+        self._hes_clear = False
 
     def goals(self, goal_current_a: np.ndarray) -> np.ndarray:
         """Goal currents [A, joint order] as raw, clamped values in :attr:`goal_raw`."""
         raw = self._goal
         np.multiply(goal_current_a, self._raw_per_a, out=raw)
-        np.isfinite(raw, out=self._flag)
-        np.logical_not(self._flag, out=self._flag)
-        np.copyto(raw, 0.0, where=self._flag)
+        # A finite sum means every value is finite (a non-finite one makes the sum so; an
+        # overflowing sum only takes the look below, which then finds nothing).
+        if not math.isfinite(sum(raw.tolist())):
+            np.isfinite(raw, out=self._flag)
+            np.logical_not(self._flag, out=self._flag)
+            np.copyto(raw, 0.0, where=self._flag)
         np.rint(raw, out=raw)
         np.minimum(raw, self._limit_raw, out=raw)
         np.maximum(raw, self._negative_limit_raw, out=raw)

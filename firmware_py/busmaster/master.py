@@ -88,6 +88,8 @@ class DxlBusMaster:
         self._joint_chain: tuple[tuple[ChainMaster, int], ...] = ()
         self.joint_count = len(description.actuated_joints)
         self.temperature_degc = np.zeros(self.joint_count)
+        self._bound_chains: ChainStatus | None = None
+        self._round_trips = memoryview(np.zeros(0, dtype=np.int64))
 
     @property
     def started(self) -> bool:
@@ -157,6 +159,11 @@ class DxlBusMaster:
         now = self._now_ns
         start_ns = now()
         deadline_ns = start_ns + self._read_window_ns
+        if chains is not self._bound_chains:  # its arrays are never rebound
+            self._round_trips = memoryview(chains.round_trip_ns)
+            self._bound_chains = chains
+        round_trips = self._round_trips  # element stores cheaper than numpy's
+        nominal = True  # every motor fresh, no alert bit: the frame's short paths
         for k, chain in enumerate(self.chains):
             # The chain's own timeout until the shared deadline has passed, then only what
             # has arrived (the chain then reads without a timeout: see ChainMaster). A chain
@@ -166,21 +173,27 @@ class DxlBusMaster:
             # timeout: against the served robot, 8-18 % of the arms chain's reads.
             within = now() < deadline_ns
             chain.receive(None if within else 0.0)
-            chains.round_trip_ns[k] = chain.round_trip_ns
+            round_trips[k] = chain.round_trip_ns
             if chain.errors:
                 chains.errors[k] += chain.errors
             if chain.timeouts:
                 chains.timeouts[k] += chain.timeouts
             if chain.alerts:
                 chains.alerts[k] += chain.alerts
-        frame.convert(joints)
-        unread = frame.alerts_to_read()
-        if unread.any():  # only when a motor newly reports a hardware problem
-            for joint in np.flatnonzero(unread).tolist():
-                chain, motor = self._joint_chain[joint]
-                status = chain.read_hardware_error(motor)
-                frame.set_hardware_error(joint, status, status != ALERT_UNREAD)
-        np.copyto(joints.error_flags, frame.hardware_error_status)
+                nominal = False
+            if chain.fresh != chain.motor_count:
+                nominal = False
+        frame.convert(joints, all_fresh=nominal)
+        if nominal:
+            frame.clear_hardware_errors()
+        else:
+            unread = frame.alerts_to_read()
+            if unread.any():  # only when a motor newly reports a hardware problem
+                for joint in np.flatnonzero(unread).tolist():
+                    chain, motor = self._joint_chain[joint]
+                    status = chain.read_hardware_error(motor)
+                    frame.set_hardware_error(joint, status, status != ALERT_UNREAD)
+        frame.error_flags_into(joints)
         self.read_ns = now() - start_ns
 
     def write(self, command: JointCommand, cycle: int) -> None:

@@ -124,8 +124,8 @@ class AttitudeFilter:
             self._initialise(specific_force_m_s2, imu_quaternion_wxyz)
         weight = 1.0
         if acceleration_in_world_m_s2 is not None:
-            a = acceleration_in_world_m_s2
-            horizontal = math.hypot(float(a[0]), float(a[1]))
+            ax, ay = acceleration_in_world_m_s2[0:2].tolist()
+            horizontal = math.hypot(ax, ay)
             weight = max(0.0, 1.0 - horizontal / c.horizontal_accel_gate_m_s2)
         ex, ey, ez, norm = tilt_error(q, specific_force_m_s2)
         weight *= max(0.0, 1.0 - abs(norm - self.gravity_m_s2) / c.accel_gate_m_s2)

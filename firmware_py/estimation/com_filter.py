@@ -19,6 +19,7 @@ Everything works in preallocated arrays (``out=``); nothing survives a call.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -74,9 +75,13 @@ class ComKalmanFilter:
         self._state_scratch = np.zeros((3, columns))
         self._covariance_scratch = np.zeros((3, 3))
         self._product = np.zeros((3, 3))
-        # Flat views of state and covariance: one-index element writes are the cheapest.
+        # Flat views of state and covariance, and memoryviews of them: one-index element writes
+        # of Python floats into a memoryview are the cheapest (the same values).
         self._state_flat = self.state.reshape(-1)
         self._covariance_flat = self.covariance.reshape(-1)
+        self._state_bytes = memoryview(self._state_flat)
+        self._covariance_bytes = memoryview(self._covariance_flat)
+        self._scratch_bytes = memoryview(self._state_scratch.reshape(-1))
 
     def reset(self, position: np.ndarray) -> None:
         """Start at ``position`` (one entry per column) at rest, initial covariance."""
@@ -85,23 +90,31 @@ class ComKalmanFilter:
         self.covariance[:] = 0.0
         np.fill_diagonal(self.covariance, self.initial_variance)
 
-    def predict(self, dt_s: float) -> None:
-        """Propagate state and covariance by ``dt_s`` [s]."""
+    def predict(self, dt_s: float, covariance: bool = True) -> None:
+        """Propagate state and (unless ``covariance`` is False: a filter whose covariance is
+        another's) covariance by ``dt_s`` [s]."""
         if dt_s != self._model_dt_s:
             constant_acceleration_model(dt_s, self.jerk_psd_m2_s5, self._transition, self._noise)
             self._model_dt_s = dt_s
         f = self._transition
-        np.matmul(f, self.state, out=self._state_scratch)
-        np.copyto(self.state, self._state_scratch)
-        np.matmul(f, self.covariance, out=self._product)
-        np.matmul(self._product, f.T, out=self._covariance_scratch)
-        np.add(self._covariance_scratch, self._noise, out=self.covariance)
+        # ndarray.dot makes the BLAS calls np.matmul makes for these row-major operands (the
+        # same numbers), without matmul's gufunc overhead (two thirds of its cost here).
+        f.dot(self.state, out=self._state_scratch)
+        self._state_bytes[:] = self._scratch_bytes  # np.copyto's bytes, without its call
+        if covariance:
+            f.dot(self.covariance, out=self._product)
+            self._product.dot(f.T, out=self._covariance_scratch)
+            np.add(self._covariance_scratch, self._noise, out=self.covariance)
 
     def update(self, component: int, measurement: Sequence[float], variance: float,
-               gate_sigma: float | None = None) -> None:
+               gate_sigma: float | None = None) -> tuple[tuple[float, float, float], float]:
         """Fuse a direct measurement of row ``component`` (one value per column) with noise
         ``variance`` (in that row's unit squared); with ``gate_sigma`` the innovation is
-        clipped to that many of its standard deviations (robust to outliers)."""
+        clipped to that many of its standard deviations (robust to outliers).
+
+        Returns the gain and the innovation's bound (inf without a gate): what
+        :meth:`correct` needs to apply the same update to a filter with the same covariance.
+        """
         # Python floats on the 3 x 3 and 3 x n numbers: the same IEEE operations, in the same
         # order, as the numpy expressions they replace (``K = P_c / s``, ``x += K e``,
         # ``P -= K P_c``), without a numpy call per operation.
@@ -111,21 +124,31 @@ class ComKalmanFilter:
         gain = (rows[0][component] / innovation_variance,
                 rows[1][component] / innovation_variance,
                 rows[2][component] / innovation_variance)  # fmt: skip
-        state, flat = self.state.tolist(), self._state_flat
-        current, columns = state[component], self.columns
-        bound = None if gate_sigma is None else gate_sigma * innovation_variance**0.5
-        for j in range(columns):
-            innovation = float(measurement[j]) - current[j]
-            if bound is not None:
-                innovation = clip_like_numpy(innovation, -bound, bound)
-            for k in (0, 1, 2):
-                flat[k * columns + j] = state[k][j] + gain[k] * innovation
-        p = self._covariance_flat
+        bound = math.inf if gate_sigma is None else gate_sigma * innovation_variance**0.5
+        self.correct(component, measurement, gain, bound)
+        p = self._covariance_bytes
         for k in (0, 1, 2):
             row, g = rows[k], gain[k]
             p[3 * k] = row[0] - g * measured[0]
             p[3 * k + 1] = row[1] - g * measured[1]
             p[3 * k + 2] = row[2] - g * measured[2]
+        return gain, bound
+
+    def correct(self, component: int, measurement: Sequence[float],
+                gain: tuple[float, float, float], bound: float) -> None:
+        """The state's part of :meth:`update` with a given ``gain`` and innovation ``bound``
+        (inf: none); the covariance is left as it is."""
+        state, flat = self.state.tolist(), self._state_bytes
+        current, columns = state[component], self.columns
+        (p, v, a), (gp, gv, ga) = state, gain
+        gated = bound != math.inf
+        for j in range(columns):
+            innovation = float(measurement[j]) - current[j]
+            if gated:
+                innovation = clip_like_numpy(innovation, -bound, bound)
+            flat[j] = p[j] + gp * innovation
+            flat[columns + j] = v[j] + gv * innovation
+            flat[2 * columns + j] = a[j] + ga * innovation
 
 
 def clip_like_numpy(value: float, low: float, high: float) -> float:
@@ -166,10 +189,27 @@ The acceleration measurements' innovations are clipped at ``acceleration_gate_si
         self._imu_variance = None if imu is None else imu * imu
         self._lip_variance = None if lip is None else lip * lip
         self._gate = config.acceleration_gate_sigma
+        # Without the LIP measurement (horizontal only) both filters start from the same
+        # covariance and fuse the same variances at the same times: their covariances stay
+        # equal, so the vertical one is computed once, by the horizontal filter, and copied.
+        self._shared_covariance = self._lip_variance is None
+        # The covariances do not depend on the measurements: they reach a fixed point (bit for
+        # bit, after about 250 cycles at 200 Hz). Once a cycle of period ``_steady_dt_s`` left
+        # the covariance as it found it, every later one of that period would compute the same
+        # covariances and gains again: they are kept, and only the states are updated.
+        self._steady_dt_s: float | None = None
+        self._steady_gains: tuple[tuple[tuple[float, float, float], float], ...] = ()
+        self._covariance_raw = memoryview(self.horizontal.covariance.reshape(-1)).cast("B")
+        self._last_covariance = bytearray(self._covariance_raw.nbytes)
+        self._have_last = False
         self.position_m = np.zeros(3)
         self.velocity_m_s = np.zeros(3)
         self.acceleration_m_s2 = np.zeros(3)
+        self._outputs = tuple(
+            memoryview(a) for a in (self.position_m, self.velocity_m_s, self.acceleration_m_s2)
+        )
         self._previous_rate_m_s = np.zeros(3)
+        self._previous_out = memoryview(self._previous_rate_m_s)
         self._carried_m_s2 = np.zeros(3)
         self._xy = np.zeros(2)
         self._z = np.zeros(1)
@@ -190,6 +230,22 @@ The acceleration measurements' innovations are clipped at ``acceleration_gate_si
         for k in range(3):
             self.position_m[k] += float(delta_m[k])
 
+    def _note_covariance(
+        self,
+        dt_s: float,
+        position: tuple[tuple[float, float, float], float],
+        acceleration: tuple[tuple[float, float, float], float],
+    ) -> None:
+        """After a cycle that computed the covariance: steady if it is the one the cycle began
+        with (bytes; a predicted cycle only), else kept for the next cycle's comparison."""
+        raw = self._covariance_raw
+        if self._have_last and raw == self._last_covariance:
+            self._steady_dt_s = dt_s
+            self._steady_gains = (position, acceleration)
+        else:
+            self._last_covariance[:] = raw
+            self._have_last = True
+
     def update(
         self,
         com_kinematic_m: np.ndarray,
@@ -202,7 +258,10 @@ The acceleration measurements' innovations are clipped at ``acceleration_gate_si
         """One cycle of ``dt_s`` [s]; ``cop_xy_m`` None when no foot is in contact."""
         # Python floats for the 3-vectors (bit for bit the numpy operations they replace).
         h, v = self.horizontal, self.vertical
+        shared = self._shared_covariance
         cx, cy, cz = com_kinematic_m.tolist()
+        rx, ry, rz = com_minus_imu_rate_m_s.tolist()
+        steady = False
         if not self.started:
             xy, z = self._xy, self._z
             xy[0], xy[1], z[0] = cx, cy, cz
@@ -210,20 +269,42 @@ The acceleration measurements' innovations are clipped at ``acceleration_gate_si
             v.reset(z)
             ax = ay = az = 0.0
             self.started = True
+            self._steady_dt_s, self._have_last = None, False
         else:
-            h.predict(dt_s)
-            v.predict(dt_s)
-            rx, ry, rz = com_minus_imu_rate_m_s.tolist()
+            steady = shared and dt_s == self._steady_dt_s
+            if not steady:  # another period: the covariance leaves the fixed point
+                self._steady_dt_s = None
+            h.predict(dt_s, covariance=not steady)
+            v.predict(dt_s, covariance=not shared)
             px, py, pz = self._previous_rate_m_s.tolist()
             ax, ay, az = (rx - px) / dt_s, (ry - py) / dt_s, (rz - pz) / dt_s
-        np.copyto(self._previous_rate_m_s, com_minus_imu_rate_m_s)
-        h.update(POSITION, (cx, cy), self._position_variance)
-        v.update(POSITION, (cz,), self._position_variance)
+        previous = self._previous_out  # np.copyto's values, from the floats read above
+        previous[0], previous[1], previous[2] = rx, ry, rz
+        if steady:
+            gain, bound = self._steady_gains[0]
+            h.correct(POSITION, (cx, cy), gain, bound)
+        else:
+            gain, bound = h.update(POSITION, (cx, cy), self._position_variance)
+            position_gain = (gain, bound)
+        if shared:
+            v.correct(POSITION, (cz,), gain, bound)
+        else:
+            v.update(POSITION, (cz,), self._position_variance)
         if self._imu_variance is not None:
             ix, iy, iz = imu_acceleration_in_world_m_s2.tolist()
             ax, ay, az = ax + ix, ay + iy, az + iz
-            h.update(ACCELERATION, (ax, ay), self._imu_variance, self._gate)
-            v.update(ACCELERATION, (az,), self._imu_variance, self._gate)
+            if steady:
+                gain, bound = self._steady_gains[1]
+                h.correct(ACCELERATION, (ax, ay), gain, bound)
+            else:
+                gain, bound = h.update(ACCELERATION, (ax, ay), self._imu_variance, self._gate)
+            if shared:
+                v.correct(ACCELERATION, (az,), gain, bound)
+            else:
+                v.update(ACCELERATION, (az,), self._imu_variance, self._gate)
+        if shared and not steady:  # the vertical covariance is the horizontal one, bit for bit
+            v._covariance_bytes[:] = h._covariance_bytes
+            self._note_covariance(dt_s, position_gain, (gain, bound))
         carried = self._carried_m_s2  # kept for inspection: the carried IMU acceleration
         carried[0], carried[1], carried[2] = ax, ay, az
         if self._lip_variance is not None and cop_xy_m is not None:
@@ -231,7 +312,7 @@ The acceleration measurements' innovations are clipped at ``acceleration_gate_si
             lip = (w2 * (cx - float(cop_xy_m[0])), w2 * (cy - float(cop_xy_m[1])))
             h.update(ACCELERATION, lip, self._lip_variance, self._gate)
         (pxy, vxy, axy), ((pz,), (vz,), (az,)) = h.state.tolist(), v.state.tolist()
-        self.position_m[0], self.position_m[1], self.position_m[2] = pxy[0], pxy[1], pz
-        self.velocity_m_s[0], self.velocity_m_s[1], self.velocity_m_s[2] = vxy[0], vxy[1], vz
-        acceleration = self.acceleration_m_s2
+        position, velocity, acceleration = self._outputs
+        position[0], position[1], position[2] = pxy[0], pxy[1], pz
+        velocity[0], velocity[1], velocity[2] = vxy[0], vxy[1], vz
         acceleration[0], acceleration[1], acceleration[2] = axy[0], axy[1], az

@@ -39,9 +39,7 @@ from firmware_py.estimation.contact import LEFT, RIGHT, SIDES, FootContacts
 from firmware_py.estimation.cop import (
     combine_cops_xy,
     cop_in_sensor_frame,
-    point_in_world,
     sensor_height_above_sole_m,
-    vertical_force_in_world_n,
 )
 from firmware_py.estimation.external_force import BelowSensorMomentum, ExternalForceObserver
 from firmware_py.estimation.level import LevelCalibration
@@ -122,6 +120,17 @@ class StateEstimator:
         self._cop_in_world = np.zeros(3)
         self._force_in_world_n = np.zeros(3)
         self.sensor_force_in_world_n = np.zeros(3)  # both F/T forces added, world axes [N]
+        # Fixed: the mounting rotation as rows of floats (the scalar maths in _kinematics).
+        rows = self._rotation_imu_to_pelvis.tolist()
+        self._imu_to_pelvis_rows = tuple(tuple(row) for row in rows)
+        self._pelvis_rotation = model.placement_views(model.pelvis_frame_id)[1]
+        self._v_linear = self.v[0:3]
+        # Outputs as memoryviews: element writes of Python floats and byte copies are cheaper
+        # than numpy's (the same values).
+        self._specific_force_out = memoryview(self.specific_force_m_s2)
+        self._pelvis_rate_out = memoryview(self.pelvis_angular_velocity_rad_s)
+        self._base_velocity_out = memoryview(self.base_velocity_in_world_m_s)
+        self._cop_out = memoryview(self._cop_in_world)
 
     def _fixed_geometry(self) -> tuple[tuple[np.ndarray, np.ndarray], tuple[float, float]]:
         """The IMU's mounting in the pelvis (conjugate quaternion w x y z, rotation IMU ->
@@ -157,7 +166,10 @@ class StateEstimator:
         imu = state.sensors.imu
         attitude = self.attitude
         started = self.com.started
-        np.subtract(imu.accel_m_s2, self.level.bias_m_s2, out=self.specific_force_m_s2)
+        # Python floats: numpy's element-wise subtraction, without its call.
+        (ax, ay, az), (bx, by, bz) = imu.accel_m_s2.tolist(), self.level.bias_m_s2.tolist()
+        force = self._specific_force_out
+        force[0], force[1], force[2] = ax - bx, ay - by, az - bz
         attitude.update(
             imu.gyro_rad_s,
             self.specific_force_m_s2,
@@ -166,9 +178,12 @@ class StateEstimator:
             self.com.acceleration_m_s2 if started else None,
         )
         left, right = state.sensors.ft_left, state.sensors.ft_right
-        self.contacts.update(float(left.force_n[2]), float(right.force_n[2]))
+        left_z, right_z = float(left.force_n[2]), float(right.force_n[2])
+        self.contacts.update(left_z, right_z)
         self._kinematics(state)
-        if self._level(imu.accel_m_s2, attitude.angular_velocity_rad_s, left, right, dt_s):
+        if not self.level.done and self._level(
+            imu.accel_m_s2, attitude.angular_velocity_rad_s, left, right, dt_s
+        ):
             # The tilt was just aligned: the kinematic CoM moves with it (mm). That is a
             # correction, not a motion: the CoM filter's position takes the same step.
             np.copyto(self._com_before_m, self.odometry.com_in_world_m)
@@ -178,8 +193,7 @@ class StateEstimator:
         odometry, e = self.odometry, state.estimate
         self._measured_cop(e, left, right)
         if self.level.done:  # after the calibration: the accelerometer's own tilt is right
-            self.stance_tilt.update(attitude.quaternion_wxyz,
-                                    (float(left.force_n[2]), float(right.force_n[2])),
+            self.stance_tilt.update(attitude.quaternion_wxyz, (left_z, right_z),
                                     self._cop_in_sensor_feet, dt_s)
         acceleration_in_world_m_s2(
             attitude.quaternion_wxyz,
@@ -224,11 +238,14 @@ class StateEstimator:
             self._imu_in_pelvis_conjugate_wxyz,
             self.pelvis_quaternion_wxyz,
         )
-        np.matmul(
-            self._rotation_imu_to_pelvis,
-            self.attitude.angular_velocity_rad_s,
-            out=self.pelvis_angular_velocity_rad_s,
-        )
+        # Python floats: numpy's matmul of the column-major rotation (a plain sum from 0.0 in
+        # index order, no BLAS), bit for bit, without its call.
+        gx, gy, gz = self.attitude.angular_velocity_rad_s.tolist()
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self._imu_to_pelvis_rows
+        rate = self._pelvis_rate_out
+        rate[0] = 0.0 + r00 * gx + r01 * gy + r02 * gz
+        rate[1] = 0.0 + r10 * gx + r11 * gy + r12 * gz
+        rate[2] = 0.0 + r20 * gx + r21 * gy + r22 * gz
         self.odometry.update(
             state.joints.position_rad,
             state.joints.velocity_rad_s,
@@ -265,8 +282,8 @@ class StateEstimator:
         added into ``sensor_force_in_world_n``."""
         rotations = self.odometry.rotation_ft_to_world
         total, one = self.sensor_force_in_world_n, self._force_in_world_n
-        np.matmul(rotations[LEFT], left.force_n, out=total)
-        np.matmul(rotations[RIGHT], right.force_n, out=one)
+        rotations[LEFT].dot(left.force_n, out=total)  # np.matmul's BLAS call, cheaper
+        rotations[RIGHT].dot(right.force_n, out=one)
         total += one
 
     def _measured_cop(
@@ -277,15 +294,26 @@ class StateEstimator:
         for i, sensor, out in ((LEFT, left, e.cop_left_in_world_m),
                                (RIGHT, right, e.cop_right_in_world_m)):  # fmt: skip
             rotation = odometry.rotation_ft_to_world[i]
-            forces[i] = vertical_force_in_world_n(rotation, sensor.force_n)
+            fx, fy, fz = sensor.force_n.tolist()
+            _, _, (r20, r21, r22) = rotation.tolist()
+            # vertical_force_in_world_n in Python floats (its numpy scalar maths, bit for bit)
+            forces[i] = r20 * fx + r21 * fy + r22 * fz
             if self.contacts.support_weight[i] > 0.0:  # carrying: its CoP is defined
                 cop = self._cop_in_sensor_feet[i]  # kept for the stance tilt
                 cop_in_sensor_frame(sensor.force_n, sensor.torque_nm, self.sensor_height_m[i],
-                                    cop)
-                point_in_world(odometry.ft_in_world_m[i], rotation, cop, self._cop_in_world)
-                out[0], out[1] = self._cop_in_world[0], self._cop_in_world[1]
+                                    cop)  # fmt: skip
+                # point_in_world: the rotation by ndarray.dot (the BLAS call np.matmul makes
+                # for this row-major matrix, without matmul's overhead: the same numbers),
+                # the translation added in Python floats.
+                rotation.dot(cop, out=self._cop_in_world)
+                (px, py, pz), (tx, ty, tz) = (self._cop_in_world.tolist(),
+                                              odometry.ft_in_world_m[i].tolist())  # fmt: skip
+                world = self._cop_out
+                world[0], world[1], world[2] = px + tx, py + ty, pz + tz
+                out[0], out[1] = world[0], world[1]
             else:
-                out[0], out[1] = odometry.sole_in_world_m[i, 0], odometry.sole_in_world_m[i, 1]
+                sole = odometry.sole_in_world_m[i].tolist()
+                out[0], out[1] = sole[0], sole[1]
         # Weighted by the vertical forces of the feet that carry weight; with none (in the
         # air, or a landing's bounce) the last measured CoP is held.
         weights = self.contacts.support_weight
@@ -302,18 +330,19 @@ class StateEstimator:
         """CoM, its velocity and the DCM into the estimate; the base velocity and ``v``."""
         e = state.estimate
         com = self.com
-        np.copyto(e.com_position_in_world_m, com.position_m)
-        np.copyto(e.com_velocity_in_world_m_s, com.velocity_m_s)
+        memoryview(e.com_position_in_world_m)[:] = memoryview(com.position_m)
+        memoryview(e.com_velocity_in_world_m_s)[:] = memoryview(com.velocity_m_s)
         inverse_omega = 1.0 / self.omega_per_s
-        e.dcm_in_world_m[0] = float(com.position_m[0]) + float(com.velocity_m_s[0]) * inverse_omega
-        e.dcm_in_world_m[1] = float(com.position_m[1]) + float(com.velocity_m_s[1]) * inverse_omega
+        (px, py, _), (vx, vy, vz) = com.position_m.tolist(), com.velocity_m_s.tolist()
+        e.dcm_in_world_m[0] = px + vx * inverse_omega
+        e.dcm_in_world_m[1] = py + vy * inverse_omega
         # The CoM's velocity is the pelvis origin's plus the one with the origin held.
-        np.subtract(
-            com.velocity_m_s, self.odometry.com_velocity_relative_m_s,
-            out=self.base_velocity_in_world_m_s,
-        )  # fmt: skip
-        rotation = self.model.data.oMf[self.model.pelvis_frame_id].rotation
+        rx, ry, rz = self.odometry.com_velocity_relative_m_s.tolist()
+        base = self._base_velocity_out
+        base[0], base[1], base[2] = vx - rx, vy - ry, vz - rz
         v = self.v
-        np.matmul(self.base_velocity_in_world_m_s, rotation, out=v[0:3])
+        # ndarray.dot: the BLAS call np.matmul makes for a vector times this column-major
+        # rotation (the same numbers), a third of its cost.
+        self.base_velocity_in_world_m_s.dot(self._pelvis_rotation, out=self._v_linear)
         v[3:6] = self.pelvis_angular_velocity_rad_s
         self.model.index.joints_into_v(state.joints.velocity_rad_s, v)

@@ -107,6 +107,8 @@ class BelowSensorMomentum:
         self._masses = (float(self.masses_kg[0]), float(self.masses_kg[1]))
         self.momentum_kg_m_s = np.zeros(3)
         self._offset_m = np.zeros(3)
+        self._rotations = tuple(model.placement_views(frame)[1] for frame in self._ft_ids)
+        self._com_in_sensor = tuple(tuple(row) for row in self.com_in_sensor_m.tolist())
 
     def update(self, com_velocity_relative_m_s: np.ndarray) -> np.ndarray:
         """``q`` into ``momentum_kg_m_s`` from ``c_dot`` with the base origin held [m/s]."""
@@ -117,10 +119,16 @@ class BelowSensorMomentum:
         for i in (0, 1):
             frame = self._ft_ids[i]
             motion = pin.getFrameVelocity(model, data, frame, LOCAL_WORLD_ALIGNED)
-            np.matmul(data.oMf[frame].rotation, self.com_in_sensor_m[i], out=offset)
-            rx, ry, rz = offset.tolist()
-            wx, wy, wz = motion.angular.tolist()
-            vx, vy, vz = motion.linear.tolist()
+            # The sensor's rotation (column-major) times the part's CoM offset: numpy's matmul
+            # of such a matrix is a plain sum from 0.0 in index order (no BLAS), so these
+            # Python floats are its numbers, bit for bit.
+            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self._rotations[i].tolist()
+            sx, sy, sz = self._com_in_sensor[i]
+            rx = 0.0 + r00 * sx + r01 * sy + r02 * sz
+            ry = 0.0 + r10 * sx + r11 * sy + r12 * sz
+            rz = 0.0 + r20 * sx + r21 * sy + r22 * sz
+            offset[0], offset[1], offset[2] = rx, ry, rz  # kept for inspection
+            vx, vy, vz, wx, wy, wz = motion.vector.tolist()  # linear, angular: one array
             m = self._masses[i]
             qx += m * (vx + wy * rz - wz * ry)
             qy += m * (vy + wz * rx - wx * rz)
@@ -156,8 +164,12 @@ class ExternalForceObserver:
         self.residual_n = np.zeros(3)
         self.com_acceleration_m_s2 = np.zeros(3)  # measured: IMU carried to the CoM
         self._residuals = np.zeros((3, 3))  # the last three r, rows: newest first
-        self._previous_rate_m_s = np.zeros(3)
-        self._previous_momentum = np.zeros(3)
+        self._history_rows = memoryview(self._residuals.reshape(-1))
+        self._raw_force_out = memoryview(self.raw_force_in_world_n)
+        self._previous = np.zeros(6)  # the last cycle's rate [m/s], then its q [kg m/s]
+        self._previous_rate_m_s = self._previous[0:3]
+        self._previous_momentum = self._previous[3:6]
+        self._previous_out = memoryview(self._previous)
         self.reset()
 
     def reset(self) -> None:
@@ -204,8 +216,9 @@ class ExternalForceObserver:
         a, r = self.com_acceleration_m_s2, self.residual_n
         a[0], a[1], a[2] = ax, ay, az
         r[0], r[1], r[2] = residual
-        np.copyto(self._previous_rate_m_s, rate)
-        np.copyto(self._previous_momentum, q)
+        previous = self._previous_out  # np.copyto's values, from the floats read above
+        previous[0], previous[1], previous[2] = rx, ry, rz
+        previous[3], previous[4], previous[5] = qx, qy, qz
         self._filter(residual, dt_s)
         self.elapsed_s += dt_s
         self._learn_bias(dt_s)
@@ -216,14 +229,15 @@ class ExternalForceObserver:
 
     def _filter(self, residual: tuple[float, float, float], dt_s: float) -> None:
         """``f_hat += K dt (median of the last three r - f_hat)``; ``residual`` this cycle's r."""
-        history, f_hat = self._residuals, self.raw_force_in_world_n
-        one, two = history[0].tolist(), history[1].tolist()  # the last r, the one before
-        history[2] = history[1]
-        history[1] = history[0]
-        history[0] = residual
+        f_hat = self._raw_force_out
+        one, two, _ = self._residuals.tolist()  # the last r, the one before
+        rows = self._history_rows  # the rows shifted down as byte copies, the new one on top
+        rows[6:9] = rows[3:6]
+        rows[3:6] = rows[0:3]
+        rows[0], rows[1], rows[2] = residual
         gain = min(self.config.gain_per_s * dt_s, 1.0)
         median = self.config.median_of_three
-        estimate = f_hat.tolist()
+        estimate = self.raw_force_in_world_n.tolist()
         for k in (0, 1, 2):
             value = median_of_three(residual[k], one[k], two[k]) if median else residual[k]
             f_hat[k] = estimate[k] + gain * (value - estimate[k])

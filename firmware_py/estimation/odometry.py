@@ -66,6 +66,17 @@ class LegOdometry:
         self.com_velocity_relative_m_s = np.zeros(3)
         self.com_minus_imu_rate_m_s = np.zeros(3)
         self.initialised = False
+        # pinocchio's placements and CoM as views (its memory, no binding call per read) and
+        # the outputs as memoryviews (element writes of Python floats, byte copies).
+        self._imu_in_base_m = model.placement_views(self._imu_id)[0]
+        self._pelvis_rotation = model.placement_views(model.pelvis_frame_id)[1]
+        self._sole_views = tuple(model.placement_views(i)[0] for i in self._sole_ids)
+        self._ft_views = tuple(model.placement_views(i) for i in self._ft_ids)
+        self._com_in_base_m, self._com_velocity = model.com_views()
+        self._q_index, self._v_index = model.index.q_index, model.index.v_index
+        self._q_out = memoryview(self.q)
+        self._v_out = memoryview(self._v_relative)
+        self._relative_out = memoryview(self._sole_relative_m.reshape(-1))
 
     def reset(self) -> None:
         """Forget the anchors: the next update places the feet as at start-up."""
@@ -83,26 +94,24 @@ class LegOdometry:
 
         ``pelvis_angular_velocity_rad_s`` is in pelvis axes (the IMU's, bias removed).
         """
-        q, v = self.q, self._v_relative
-        # pinocchio's free-flyer quaternion is (x, y, z, w); element writes of Python floats
-        # are cheaper than slice assignments of 3- and 4-vectors.
+        q, v = self._q_out, self._v_out
+        # pinocchio's free-flyer quaternion is (x, y, z, w).
         w, x, y, z = pelvis_quaternion_wxyz.tolist()
         q[0] = q[1] = q[2] = 0.0
         q[3], q[4], q[5], q[6] = x, y, z, w
-        self.model.index.joints_into_q(joint_positions_rad, q)
+        self.q[self._q_index] = joint_positions_rad  # model.index.joints_into_q, inlined
         # The base origin held still (linear velocity 0), rotating at the measured rate.
         wx, wy, wz = pelvis_angular_velocity_rad_s.tolist()
         v[0] = v[1] = v[2] = 0.0
         v[3], v[4], v[5] = wx, wy, wz
-        self.model.index.joints_into_v(joint_velocities_rad_s, v)
+        self._v_relative[self._v_index] = joint_velocities_rad_s  # joints_into_v, inlined
         model, data = self.model.model, self.model.data
-        pin.centerOfMass(model, data, q, v, False)
+        pin.centerOfMass(model, data, self.q, self._v_relative, False)
         pin.updateFramePlacements(model, data)
-        placements = data.oMf
-        self._relative_rates(placements[self._imu_id].translation)
-        relative = self._sole_relative_m
-        relative[LEFT] = placements[self._sole_ids[LEFT]].translation
-        relative[RIGHT] = placements[self._sole_ids[RIGHT]].translation
+        self._relative_rates(wx, wy, wz)
+        relative = self._relative_out
+        relative[0:3] = memoryview(self._sole_views[LEFT])
+        relative[3:6] = memoryview(self._sole_views[RIGHT])
         if not self.initialised:
             self._place_on_ground()
             self.initialised = True
@@ -118,20 +127,25 @@ class LegOdometry:
             self._lighter_feet_follow(contacts)
         self._write_outputs()
 
-    def _relative_rates(self, imu_relative_m: np.ndarray) -> None:
-        """CoM velocity with the base origin held, and the rate of (CoM - IMU) [m/s]."""
-        np.copyto(self.com_velocity_relative_m_s, self.model.data.vcom[0])
-        # The IMU point moves with the pelvis: omega_world x (p_imu - p_base).
-        rotation = self.model.data.oMf[self.model.pelvis_frame_id].rotation
-        np.matmul(rotation, self._v_relative[3:6], out=self._omega_in_world)
-        # Python floats: the numpy scalar arithmetic they replace, bit for bit, cheaper.
-        wx, wy, wz = self._omega_in_world.tolist()
-        rx, ry, rz = imu_relative_m.tolist()
-        cx, cy, cz = self.com_velocity_relative_m_s.tolist()
+    def _relative_rates(self, wx: float, wy: float, wz: float) -> None:
+        """CoM velocity with the base origin held, and the rate of (CoM - IMU) [m/s], from the
+        pelvis rate ``(wx, wy, wz)`` in pelvis axes [rad/s]."""
+        memoryview(self.com_velocity_relative_m_s)[:] = memoryview(self._com_velocity)
+        # The IMU point moves with the pelvis: omega_world x (p_imu - p_base). Python floats:
+        # numpy's matmul of the column-major rotation (a plain sum from 0.0 in index order, no
+        # BLAS) and the scalar maths, bit for bit, without a numpy call per operation.
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self._pelvis_rotation.tolist()
+        ox = 0.0 + r00 * wx + r01 * wy + r02 * wz
+        oy = 0.0 + r10 * wx + r11 * wy + r12 * wz
+        oz = 0.0 + r20 * wx + r21 * wy + r22 * wz
+        omega = self._omega_in_world
+        omega[0], omega[1], omega[2] = ox, oy, oz
+        rx, ry, rz = self._imu_in_base_m.tolist()
+        cx, cy, cz = self._com_velocity.tolist()
         rate = self.com_minus_imu_rate_m_s
-        rate[0] = cx - (wy * rz - wz * ry)
-        rate[1] = cy - (wz * rx - wx * rz)
-        rate[2] = cz - (wx * ry - wy * rx)
+        rate[0] = cx - (oy * rz - oz * ry)
+        rate[1] = cy - (oz * rx - ox * rz)
+        rate[2] = cz - (ox * ry - oy * rx)
 
     def _place_on_ground(self) -> None:
         """Base such that the soles' midpoint is at the configured xy, lowest sole on ground."""
@@ -169,7 +183,7 @@ class LegOdometry:
                 ez += w * (a[2] - r[2])
         estimate = self._estimate_m
         estimate[0], estimate[1], estimate[2] = ex, ey, ez
-        np.copyto(self.base_position_in_world_m, estimate)
+        memoryview(self.base_position_in_world_m)[:] = memoryview(estimate)  # np.copyto's bytes
 
     def _lighter_feet_follow(self, contacts: FootContacts) -> None:
         """Pull each standing foot's anchor towards ``base + r_i`` by ``1 - w_i / w_max``."""
@@ -194,11 +208,20 @@ class LegOdometry:
     def _write_outputs(self) -> None:
         """Every frame position = relative position + base; q gets the base translation."""
         base = self.base_position_in_world_m
-        placements = self.model.data.oMf
-        self.q[0:3] = base
-        np.add(self._sole_relative_m, base, out=self.sole_in_world_m)
+        bx, by, bz = base.tolist()
+        self._q_out[0:3] = memoryview(base)
+        # Python floats: the same additions as numpy's broadcast ``out=`` adds, element by
+        # element, without their calls.
+        (lx, ly, lz), (rx, ry, rz) = self._sole_relative_m.tolist()
+        sole = self.sole_in_world_m
+        sole[0, 0], sole[0, 1], sole[0, 2] = lx + bx, ly + by, lz + bz
+        sole[1, 0], sole[1, 1], sole[1, 2] = rx + bx, ry + by, rz + bz
         for i in (LEFT, RIGHT):
-            placement = placements[self._ft_ids[i]]
-            np.add(placement.translation, base, out=self.ft_in_world_m[i])
-            np.copyto(self.rotation_ft_to_world[i], placement.rotation)
-        np.add(self.model.data.com[0], base, out=self.com_in_world_m)
+            translation, rotation = self._ft_views[i]
+            tx, ty, tz = translation.tolist()
+            ft = self.ft_in_world_m[i]
+            ft[0], ft[1], ft[2] = tx + bx, ty + by, tz + bz
+            np.copyto(self.rotation_ft_to_world[i], rotation)  # column-major -> row-major
+        cx, cy, cz = self._com_in_base_m.tolist()
+        com = self.com_in_world_m
+        com[0], com[1], com[2] = cx + bx, cy + by, cz + bz

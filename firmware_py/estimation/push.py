@@ -48,9 +48,9 @@ from firmware_py.runtime.state import EstimateState
 
 def dcm_error_m(dcm_in_world_m: np.ndarray, dcm_desired_in_world_m: np.ndarray) -> float:
     """Horizontal distance [m] between the measured and the desired DCM."""
-    dx = float(dcm_in_world_m[0]) - float(dcm_desired_in_world_m[0])
-    dy = float(dcm_in_world_m[1]) - float(dcm_desired_in_world_m[1])
-    return math.hypot(dx, dy)
+    x, y = dcm_in_world_m[0:2].tolist()  # Python floats: float(x[i])'s values
+    desired_x, desired_y = dcm_desired_in_world_m[0:2].tolist()
+    return math.hypot(x - desired_x, y - desired_y)
 
 
 def unexplained_dcm_rate_m_s(
@@ -65,9 +65,10 @@ def unexplained_dcm_rate_m_s(
     + v``; the velocity cancels, leaving the acceleration the CoP does not explain, / omega.
     """
     w = omega_per_s
-    rx = float(com_acceleration_xy_m_s2[0]) / w - w * (float(com_xy_m[0]) - float(cop_xy_m[0]))
-    ry = float(com_acceleration_xy_m_s2[1]) / w - w * (float(com_xy_m[1]) - float(cop_xy_m[1]))
-    return math.hypot(rx, ry)
+    ax, ay = com_acceleration_xy_m_s2[0:2].tolist()  # Python floats: float(x[i])'s values
+    cx, cy = com_xy_m[0:2].tolist()
+    px, py = cop_xy_m[0:2].tolist()
+    return math.hypot(ax / w - w * (cx - px), ay / w - w * (cy - py))
 
 
 class PushDetector:

@@ -15,6 +15,9 @@ import numpy as np
 def rotation_from_quaternion(w: float, x: float, y: float, z: float,
                              out: np.ndarray) -> np.ndarray:
     """3x3 rotation matrix of the unit quaternion ``w + x i + y j + z k`` into ``out``."""
+    # Python floats (numpy scalars given are converted once): the same IEEE arithmetic as
+    # numpy scalars', at a fraction of their cost per operation.
+    w, x, y, z = float(w), float(x), float(y), float(z)
     out[0, 0] = 1.0 - 2.0 * (y * y + z * z)
     out[0, 1] = 2.0 * (x * y - z * w)
     out[0, 2] = 2.0 * (x * z + y * w)
@@ -34,8 +37,8 @@ def rotation_from_quaternion_wxyz(q: np.ndarray, out: np.ndarray) -> np.ndarray:
 
 def quaternion_multiply_wxyz(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
     """Hamilton product ``a * b`` of (w, x, y, z) quaternions into ``out`` (may alias a or b)."""
-    aw, ax, ay, az = float(a[0]), float(a[1]), float(a[2]), float(a[3])
-    bw, bx, by, bz = float(b[0]), float(b[1]), float(b[2]), float(b[3])
+    aw, ax, ay, az = a.tolist()  # Python floats: the same values as float(a[i]), cheaper
+    bw, bx, by, bz = b.tolist()
     out[0] = aw * bw - ax * bx - ay * by - az * bz
     out[1] = aw * bx + ax * bw + ay * bz - az * by
     out[2] = aw * by - ax * bz + ay * bw + az * bx
@@ -72,7 +75,7 @@ def integrate_quaternion_wxyz(
     # sin(half) / |omega|, with its limit dt / 2 for a vanishing rate.
     scale = math.sin(half) / angle * dt_s if angle > 1e-12 else 0.5 * dt_s
     dw, dx, dy, dz = math.cos(half), wx * scale, wy * scale, wz * scale
-    w, x, y, z = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    w, x, y, z = q.tolist()
     nw = w * dw - x * dx - y * dy - z * dz
     nx = w * dx + x * dw + y * dz - z * dy
     ny = w * dy - x * dz + y * dw + z * dx

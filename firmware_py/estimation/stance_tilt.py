@@ -15,6 +15,8 @@ axis ``u x b``, ``b`` the believed up in IMU axes; yaw untouched).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from firmware_py.estimation.config import LevelConfig
@@ -55,6 +57,10 @@ class StanceTilt:
         self.half_extent_m = half_extent_m
         self._up_sum = np.zeros(3)
         self.up_in_imu = np.zeros(3)
+        # The soles' z axes (rotation columns) and the IMU's rotation as views of pinocchio's
+        # placements (see RobotModel.placement_views).
+        self._sole_up = tuple(model.placement_views(i)[1][:, 2] for i in self._sole_ids)
+        self._imu_rotation = model.placement_views(model.imu_frame_id)[1]
         self.flat = [False, False]  # which soles counted this cycle
         self.corrections = 0  # cycles with a correction, since construction
 
@@ -64,7 +70,29 @@ class StanceTilt:
             return False
         hx, hy = self.half_extent_m[i]
         f = c.stance_cop_fraction
-        return abs(float(cop_in_sole_m[0])) <= f * hx and abs(float(cop_in_sole_m[1])) <= f * hy
+        px, py, _ = cop_in_sole_m.tolist()
+        return abs(px) <= f * hx and abs(py) <= f * hy
+
+    def _flat_soles_up(self) -> tuple[float, float, float]:
+        """:func:`soles_up_in_imu` of the flat soles, into ``up_in_imu`` (and its sum into
+        ``_up_sum``): numpy's numbers, bit for bit. The sum and the normalisation in Python
+        floats (numpy's element-wise adds from 0.0, its dot product and division); the
+        rotation into IMU axes by ndarray.dot: the BLAS call np.matmul makes for a vector
+        times a column-major matrix, the same numbers, a third of matmul's cost."""
+        tx = ty = tz = 0.0
+        for i in (0, 1):
+            if self.flat[i]:
+                cx, cy, cz = self._sole_up[i].tolist()
+                tx, ty, tz = tx + cx, ty + cy, tz + cz
+        total = self._up_sum
+        total[0], total[1], total[2] = tx, ty, tz
+        up = self.up_in_imu
+        total.dot(self._imu_rotation, out=up)
+        ux, uy, uz = up.tolist()
+        norm = math.sqrt(ux * ux + uy * uy + uz * uz)
+        ux, uy, uz = ux / norm, uy / norm, uz / norm
+        up[0], up[1], up[2] = ux, uy, uz
+        return ux, uy, uz
 
     def update(self, quaternion_wxyz: np.ndarray, vertical_force_n: tuple[float, float],
                cop_in_sole_m: np.ndarray, dt_s: float) -> bool:
@@ -80,12 +108,10 @@ class StanceTilt:
             self.flat[i] = self._is_flat(i, vertical_force_n[i], cop_in_sole_m[i])
         if not (self.flat[0] or self.flat[1]):
             return False
-        up = soles_up_in_imu(self.model, self._sole_ids, (self.flat[0], self.flat[1]),
-                             self._up_sum, self.up_in_imu)
-        w, x, y, z = (float(v) for v in quaternion_wxyz)
+        ux, uy, uz = self._flat_soles_up()
+        w, x, y, z = quaternion_wxyz.tolist()
         # The world z axis in IMU axes as the filter believes it.
         bx, by, bz = 2.0 * (x * z - y * w), 2.0 * (y * z + x * w), 1.0 - 2.0 * (x * x + y * y)
-        ux, uy, uz = float(up[0]), float(up[1]), float(up[2])
         # q * d with d turning u onto b: the rate along u x b.
         ex, ey, ez = uy * bz - uz * by, uz * bx - ux * bz, ux * by - uy * bx
         integrate_quaternion_wxyz(quaternion_wxyz, gain * ex, gain * ey, gain * ez, dt_s)

@@ -47,12 +47,12 @@ class JointIndexMap:
 
     def joints_from_v(self, v_like: np.ndarray, out: np.ndarray) -> np.ndarray:
         """The joint entries of a v-sized vector (rates, torques) in description order."""
-        np.take(v_like, self.v_index, out=out)
+        v_like.take(self.v_index, out=out)  # np.take's method: the same, without its wrapper
         return out
 
     def joints_from_q(self, q: np.ndarray, out: np.ndarray) -> np.ndarray:
         """The joint angles [rad] of configuration ``q`` in description order."""
-        np.take(q, self.q_index, out=out)
+        q.take(self.q_index, out=out)
         return out
 
 

@@ -109,6 +109,22 @@ class RobotModel:
         np.copyto(out, self.data.oMf[frame_id].homogeneous)
         return out
 
+    def placement_views(self, frame_id: int) -> tuple[np.ndarray, np.ndarray]:
+        """Read-only views of the frame's placement in ``data``: origin in world [m] (3) and
+        rotation frame axes -> world (3 x 3, column-major as pinocchio keeps it).
+
+        They are pinocchio's own memory: every kinematics update on ``data`` changes them, and
+        reading them costs no binding call (``data.oMf[i].translation`` makes a new array
+        object each time, a microsecond). Valid while this model lives.
+        """
+        placement = self.data.oMf[frame_id]
+        return _read_only(placement.translation), _read_only(placement.rotation)
+
+    def com_views(self) -> tuple[np.ndarray, np.ndarray]:
+        """Read-only views of the whole-body CoM [m] and its velocity [m/s] in ``data`` (as
+        :meth:`placement_views`: the last update's values, whenever read)."""
+        return _read_only(self.data.com[0]), _read_only(self.data.vcom[0])
+
     def com_in_world(self, out: np.ndarray) -> np.ndarray:
         """Whole-body centre of mass in world [m] (after an update)."""
         np.copyto(out, self.data.com[0])
@@ -154,3 +170,10 @@ class RobotModel:
         # crba fills the upper triangle only.
         out[self._lower] = out.T[self._lower]
         return out
+
+
+def _read_only(view: np.ndarray) -> np.ndarray:
+    """``view`` (an array over pinocchio's memory) made read-only: a write would change the
+    model's data behind pinocchio's back."""
+    view.flags.writeable = False
+    return view

@@ -95,6 +95,11 @@ class FaultMonitor:
         self._ok = np.zeros(n, dtype=bool)
         self._bad = np.zeros(n, dtype=bool)
         self._abs = np.zeros(n)
+        self._within = np.zeros((3, n), dtype=bool)  # position >= lower, <= upper, |current|
+        self._silent_zero = True  # every silence count is 0
+        self._bound_joints: object = None
+        self._missing_view = self._flags_view = memoryview(b"")
+        self._no_joints = self._no_flags = b""
         self._overrun_window = bytearray(config.overrun_window_cycles)
         self._overrun_sum = 0
         self._window_index = 0
@@ -105,7 +110,15 @@ class FaultMonitor:
     def check(self, robot: RobotState, command: JointCommand, timing: CycleTiming) -> SafetyEvent:
         """The highest-priority fault this cycle, or ``SafetyEvent.NONE``."""
         self._count_overrun(timing.overran)
-        self._count_silence(robot.joints.missing)
+        if robot.joints is not self._bound_joints:
+            self._bind(robot)
+        if self._missing_view == self._no_joints:  # every motor answered: no one is silent
+            if not self._silent_zero:
+                self._silent.fill(0)
+                self._silent_zero = True
+        else:
+            self._count_silence(robot.joints.missing)
+            self._silent_zero = False
         if (
             self._all_joints_fine(robot, command)
             and self._upright(robot.sensors.imu.quaternion_wxyz)
@@ -115,24 +128,40 @@ class FaultMonitor:
             return SafetyEvent.NONE
         return self._classify(robot, command)
 
+    def _bind(self, robot: RobotState) -> None:
+        """Byte views of the joints' flags (the state's arrays are never rebound)."""
+        joints = robot.joints
+        self._missing_view = memoryview(joints.missing).cast("B")
+        self._flags_view = memoryview(joints.error_flags).cast("B")
+        self._no_joints = bytes(self._missing_view.nbytes)
+        self._no_flags = bytes(self._flags_view.nbytes)
+        self._bound_joints = joints
+
     def _all_joints_fine(self, robot: RobotState, command: JointCommand) -> bool:
-        """Every per-joint check at once, with one reduction (the common, fault-free path)."""
+        """Every per-joint check (the common, fault-free path): False if any joint may be
+        at fault (:meth:`_classify` then names it, or finds nothing).
+
+        A finite sum of the goals means every goal is finite (a non-finite one makes it
+        non-finite; a sum that overflows only sends the check to ``_classify``); the flags
+        are compared as bytes; no silence counts when every motor answered; the position
+        and current limits as three comparisons into the rows of one array and one
+        reduction. Comparisons are False for a NaN: a violation.
+        """
         j = robot.joints
-        ok = self._ok
-        term = self._bad
-        np.isfinite(command.goal_current_a, out=ok)
-        np.equal(j.error_flags, 0, out=term)
-        np.logical_and(ok, term, out=ok)
-        np.less(self._silent, self.config.motor_silent_cycles, out=term)
-        np.logical_and(ok, term, out=ok)
-        np.greater_equal(j.position_rad, self.limits.lower_rad, out=term)
-        np.logical_and(ok, term, out=ok)
-        np.less_equal(j.position_rad, self.limits.upper_rad, out=term)
-        np.logical_and(ok, term, out=ok)
+        if not math.isfinite(sum(command.goal_current_a.tolist())):
+            return False
+        if self._flags_view != self._no_flags:
+            return False
+        if not self._silent_zero:
+            np.less(self._silent, self.config.motor_silent_cycles, out=self._ok)
+            if not self._ok.all():
+                return False
+        within = self._within
+        np.greater_equal(j.position_rad, self.limits.lower_rad, out=within[0])
+        np.less_equal(j.position_rad, self.limits.upper_rad, out=within[1])
         np.abs(j.current_a, out=self._abs)
-        np.less_equal(self._abs, self.limits.current_a, out=term)
-        np.logical_and(ok, term, out=ok)
-        return bool(ok.all())
+        np.less_equal(self._abs, self.limits.current_a, out=within[2])
+        return bool(within.all())
 
     def _classify(self, robot: RobotState, command: JointCommand) -> SafetyEvent:
         """Which fault it is, in priority order, with the motor and bit involved."""
@@ -198,10 +227,7 @@ class FaultMonitor:
         # cos(tilt) = world z of the body z axis = (w2 - x2 - y2 + z2) / |q|^2 for q = (w, x, y, z);
         # a zero or non-finite quaternion is not upright.
         # Products, not ``**``: float power raises OverflowError where a product gives inf.
-        w = float(q[0])
-        x = float(q[1])
-        y = float(q[2])
-        z = float(q[3])
+        w, x, y, z = q.tolist()
         w2, x2, y2, z2 = w * w, x * x, y * y, z * z
         norm2 = w2 + x2 + y2 + z2
         return norm2 > 0.0 and (w2 - x2 - y2 + z2) >= self._cos_tilt * norm2

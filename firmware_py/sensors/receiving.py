@@ -13,6 +13,11 @@ after the same open check (filters set later send the poll back to ``recv``); th
 and their order are the ones ``recv(0.0)`` returns.
 For any other bus (SLCAN, socketcan, a subclass, a bus with filters) it returns
 ``bus.recv`` with a zero timeout. It is the receiving twin of ``sim_bus.sensors.sending``.
+
+:func:`taker_for` is the same per drain rather than per message: ``take(out, limit)`` puts up to
+``limit`` of the messages that have arrived into the caller's list ``out`` (the same messages,
+in the same order, as polling until None or ``limit``); on the virtual bus under one
+acquisition of the queue's lock after one open check, else poll by poll.
 """
 
 from __future__ import annotations
@@ -24,6 +29,7 @@ import can
 from can.interfaces.virtual import VirtualBus
 
 Poll = Callable[[], "can.Message | None"]
+Take = Callable[[list["can.Message | None"], int], int]
 #: What the shortcut relies on in a VirtualBus and its queue (python-can 4.x, CPython's
 #: ``queue.Queue``); without it, ``bus.recv``.
 _VIRTUAL_ATTRIBUTES = ("queue", "_filters", "_check_if_open")
@@ -43,6 +49,24 @@ def poller_for(bus: can.BusABC) -> Poll:
     return _VirtualPoller(bus).poll
 
 
+def taker_for(bus: can.BusABC) -> Take:
+    """``take(out, limit)`` -> count: the next messages that have arrived on ``bus`` (at most
+    ``limit``, ``out`` at least that long) into ``out[0:count]``; never waits."""
+    poll = poller_for(bus)
+    if isinstance(poll, partial):
+        return partial(_take_by_poll, poll)
+    return _VirtualPoller(bus).take
+
+
+def _take_by_poll(poll: Poll, out: list[can.Message | None], limit: int) -> int:
+    for count in range(limit):
+        message = poll()
+        if message is None:
+            return count
+        out[count] = message
+    return limit
+
+
 class _VirtualPoller:
     """``VirtualBus.recv(0.0)`` without ``BusABC.recv`` and ``Queue.get`` around it."""
 
@@ -60,3 +84,17 @@ class _VirtualPoller:
         with self._mutex:
             messages = self._messages
             return messages.popleft() if messages else None
+
+    def take(self, out: list[can.Message | None], limit: int) -> int:
+        """Up to ``limit`` of the messages waiting into ``out``; their count (see :meth:`poll`)."""
+        bus = self._bus
+        if bus._filters is not None:  # set after this poller was made: recv filters
+            return _take_by_poll(self.poll, out, limit)
+        bus._check_if_open()
+        with self._mutex:
+            messages = self._messages
+            count = min(len(messages), limit)
+            pop = messages.popleft
+            for k in range(count):
+                out[k] = pop()
+        return count

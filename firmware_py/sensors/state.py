@@ -65,6 +65,14 @@ class CanSensorState:
         self.sensor_cycles_since_good = np.full(len(Sensor), -NEVER, dtype=np.int64)
         self.sensor_stale = np.ones(len(Sensor), dtype=bool)
         self.foreign_frames = np.zeros(1, dtype=np.int64)
+        self._frame_views = tuple(
+            memoryview(a) for a in (self.last_good_cycle, self.cycles_since_good, self.stale)
+        )
+        self._sensor_views = tuple(
+            memoryview(a)
+            for a in (self.sensor_last_good_cycle, self.sensor_cycles_since_good, self.sensor_stale)
+        )
+        self._sensor_streams = tuple(streams_of(sensor) for sensor in Sensor)
 
     def target(self, layout: FrameLayout) -> np.ndarray:
         """The value array (a view) a frame of ``layout`` is decoded into."""
@@ -80,14 +88,25 @@ class CanSensorState:
         return self.force_in_sensor_n[side] if stream == first else self.torque_in_sensor_nm[side]
 
     def update_staleness(self, cycle: int, stale_after_cycles: int) -> None:
-        """Ages and stale flags at ``cycle``, per frame and per sensor, in place."""
-        np.subtract(cycle, self.last_good_cycle, out=self.cycles_since_good)
-        np.greater(self.cycles_since_good, stale_after_cycles, out=self.stale)
-        np.minimum.reduceat(
-            self.last_good_cycle, SENSOR_FIRST_STREAM, out=self.sensor_last_good_cycle
-        )
-        np.subtract(cycle, self.sensor_last_good_cycle, out=self.sensor_cycles_since_good)
-        np.greater(self.sensor_cycles_since_good, stale_after_cycles, out=self.sensor_stale)
+        """Ages and stale flags at ``cycle``, per frame and per sensor, in place.
+
+        Python ints on memoryviews of the arrays (ten entries: cheaper than five numpy calls;
+        the ages fit int64, so the values are numpy's).
+        """
+        last_good, since, stale = self._frame_views
+        for stream in range(len(since)):
+            age = cycle - last_good[stream]
+            since[stream] = age
+            stale[stream] = age > stale_after_cycles
+        sensor_last, sensor_since, sensor_stale = self._sensor_views
+        for sensor, (first, stop) in enumerate(self._sensor_streams):
+            oldest = last_good[first]
+            for stream in range(first + 1, stop):
+                oldest = min(oldest, last_good[stream])
+            age = cycle - oldest
+            sensor_last[sensor] = oldest
+            sensor_since[sensor] = age
+            sensor_stale[sensor] = age > stale_after_cycles
 
     @staticmethod
     def by_sensor(per_frame: np.ndarray) -> np.ndarray:

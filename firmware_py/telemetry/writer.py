@@ -10,6 +10,8 @@ are the record's own views, and no array is copied at all.
 
 from __future__ import annotations
 
+from types import SimpleNamespace
+
 import numpy as np
 
 from firmware_py.runtime.clock import CycleTiming
@@ -30,6 +32,15 @@ from firmware_py.telemetry.ring import DropPolicy, Ring
 from protocol.telemetry.codec import TelemetryRecord
 from protocol.telemetry.codes import TimeBase
 from protocol.telemetry.schema import TelemetrySchema
+
+#: The record's scalar fields :meth:`RingTelemetry.publish` writes every cycle.
+_SCALAR_FIELDS = (
+    "cycle", "time_ns", "runtime_state", "command_mode", "timing_slack_ns",
+    "timing_lateness_ns", "timing_period_ns", "timing_skipped_cycles", "timing_overruns",
+    "timing_compute_ns", "plan_step_index", "plan_support_phase", "plan_remaining_step_time_s",
+    "plan_step_timing_optimised", "push_count", "push_last_size_m", "push_last_time_ns",
+    "safety_last_event", "safety_fault_event", "safety_faulty_motor_id", "safety_faulty_bit",
+)  # fmt: skip
 
 
 class RingTelemetry:
@@ -52,6 +63,12 @@ class RingTelemetry:
                 f"telemetry ring slots are {self.ring.slot_size} B, records {schema.record_size} B"
             )
         self._v = self.record.views
+        # The scalar fields as memoryviews of their one-element views: an element store into a
+        # memoryview converts as numpy's does (ints, bools, IntEnums, floats), at a third of
+        # the cost, and an attribute is found faster than a dict key.
+        self._scalars = SimpleNamespace(
+            **{name: memoryview(self._v[name]) for name in _SCALAR_FIELDS}
+        )
         # State arrays are never rebound, so each is paired with its record view once.
         self._arrays: tuple[tuple[np.ndarray, np.ndarray], ...] = ()
         self._bound_state: RobotState | None = None
@@ -69,30 +86,30 @@ class RingTelemetry:
             self.bind(state, command)
         for view, source in self._arrays:
             np.copyto(view, source)
-        v = self._v
-        v["cycle"][0] = timing.cycle
-        v["time_ns"][0] = timing.wake_ns
-        v["runtime_state"][0] = safety.state
-        v["command_mode"][0] = command.mode
-        v["timing_slack_ns"][0] = timing.slack_ns
-        v["timing_lateness_ns"][0] = timing.lateness_ns
-        v["timing_period_ns"][0] = timing.period_ns
-        v["timing_skipped_cycles"][0] = timing.skipped_total
-        v["timing_overruns"][0] = timing.overruns
-        v["timing_compute_ns"][0] = compute_ns
+        v = self._scalars  # the scalar fields' one-element memoryviews
+        v.cycle[0] = timing.cycle
+        v.time_ns[0] = timing.wake_ns
+        v.runtime_state[0] = safety.state
+        v.command_mode[0] = command.mode
+        v.timing_slack_ns[0] = timing.slack_ns
+        v.timing_lateness_ns[0] = timing.lateness_ns
+        v.timing_period_ns[0] = timing.period_ns
+        v.timing_skipped_cycles[0] = timing.skipped_total
+        v.timing_overruns[0] = timing.overruns
+        v.timing_compute_ns[0] = compute_ns
         plan = state.plan
-        v["plan_step_index"][0] = plan.step_index
-        v["plan_support_phase"][0] = plan.support_phase
-        v["plan_remaining_step_time_s"][0] = plan.remaining_step_time_s
-        v["plan_step_timing_optimised"][0] = plan.step_timing_optimised
+        v.plan_step_index[0] = plan.step_index
+        v.plan_support_phase[0] = plan.support_phase
+        v.plan_remaining_step_time_s[0] = plan.remaining_step_time_s
+        v.plan_step_timing_optimised[0] = plan.step_timing_optimised
         estimate = state.estimate
-        v["push_count"][0] = estimate.push_count
-        v["push_last_size_m"][0] = estimate.push_last_size_m
-        v["push_last_time_ns"][0] = estimate.push_last_time_ns
-        v["safety_last_event"][0] = safety.last_event
-        v["safety_fault_event"][0] = safety.fault_event
-        v["safety_faulty_motor_id"][0] = safety.faulty_motor_id
-        v["safety_faulty_bit"][0] = safety.faulty_bit
+        v.push_count[0] = estimate.push_count
+        v.push_last_size_m[0] = estimate.push_last_size_m
+        v.push_last_time_ns[0] = estimate.push_last_time_ns
+        v.safety_last_event[0] = safety.last_event
+        v.safety_fault_event[0] = safety.fault_event
+        v.safety_faulty_motor_id[0] = safety.faulty_motor_id
+        v.safety_faulty_bit[0] = safety.faulty_bit
         self.ring.push(self.record.buffer)
 
     @property

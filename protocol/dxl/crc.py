@@ -135,6 +135,37 @@ def _words(count: int) -> Callable[[BytesLike, int], tuple[int, ...]]:
 _WORD_UNPACKERS: dict[int, Callable[[BytesLike, int], tuple[int, ...]]] = {}
 
 
+class PrefixedCrc:
+    """:func:`crc16` of ``data[0:length]`` for data that always start with ``prefix``: the
+    register the prefix's whole words leave is computed once, the rest is crc16's own loop
+    (the same words, the same steps) from there, without crc16's checks and look-ups per call.
+    Little-endian machines (the word table's order); elsewhere it calls :func:`crc16`.
+    """
+
+    def __init__(self, prefix: BytesLike, length: int) -> None:
+        if not 0 < len(prefix) <= length:
+            raise DxlArgumentError(f"CRC prefix of {len(prefix)} bytes for {length} bytes")
+        self.start = len(prefix) & ~1  # crc16 pairs the bytes from the data's first
+        self.length = length
+        crc = crc16(prefix, 0, self.start)
+        self._register = ((crc >> 8) | (crc << 8)) & 0xFFFF  # as _advance keeps it (LE)
+        self._words = struct.Struct(f"={(length - self.start) // 2}H").unpack_from
+        self._last = length - 1 if (length - self.start) & 1 else -1  # an odd last byte
+
+    def __call__(self, data: bytes | bytearray) -> int:
+        """The CRC of ``data[0:length]`` (``data`` must start with the prefix)."""
+        if not _LITTLE_ENDIAN:
+            return crc16(data, 0, self.length)
+        table, reg = WORD_TABLE, self._register
+        for word in self._words(data, self.start):
+            reg = table[reg ^ word]
+        if self._last < 0:
+            return ((reg >> 8) | (reg << 8)) & 0xFFFF
+        # The odd byte's step on the byte-swapped register: the unswapped CRC's high byte is
+        # the register's low byte.
+        return (reg & 0xFF00) ^ BYTE_TABLE[(reg & 0xFF) ^ data[self._last]]
+
+
 def crc16_bytewise(data: BytesLike, crc: int = 0) -> int:
     """The same CRC one byte per step (the SDK's algorithm); a reference for tests."""
     table = BYTE_TABLE

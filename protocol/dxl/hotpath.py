@@ -21,7 +21,7 @@ from collections.abc import Sequence
 import numpy as np
 
 from protocol.dxl.constants import MAX_LENGTH, PREFIX_SIZE, STUFF_TRIGGER
-from protocol.dxl.crc import crc16
+from protocol.dxl.crc import PrefixedCrc, crc16
 from protocol.dxl.errors import DxlArgumentError
 from protocol.dxl.hotpath_read import Field, MotorStatus, SyncReadDecoder, check_ids
 from protocol.dxl.instructions import build_sync_read, build_sync_write
@@ -57,6 +57,8 @@ class SyncWriteEncoder:
         # the plain packet with every constant byte in place.
         self._stage = bytearray(build_sync_write(address, size, [(i, bytes(size)) for i in ids]))
         self._crc_at = len(self._stage) - 2
+        # Header, ID, LEN, INST, address and size never change in the plain packet.
+        self._crc = PrefixedCrc(self._stage[:_ITEMS_AT], self._crc_at)
         self._offsets = tuple(_ITEMS_AT + k * (1 + size) + 1 for k in range(len(self.ids)))
         self._pack = struct.Struct(fmt).pack_into
         region = self._crc_at - PREFIX_SIZE
@@ -85,7 +87,7 @@ class SyncWriteEncoder:
         crc_at = self._crc_at
         if stage.find(STUFF_TRIGGER, PREFIX_SIZE, crc_at) >= 0:
             return self._encode_stuffed()
-        crc = crc16(stage, 0, crc_at)
+        crc = self._crc(stage)
         stage[crc_at] = crc & 0xFF
         stage[crc_at + 1] = crc >> 8
         self.length = crc_at + 2

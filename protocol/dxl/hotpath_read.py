@@ -18,12 +18,18 @@ the ERR byte, and the unstuffed size. Fast Sync Read: one packet from ID 0xFE wh
 ``1 + N (L + 4)``; each segment's ID, ERR and running CRC are checked on its own (a segment's CRC
 is checked continuing from the previous segment's *received* CRC, see ``status.split_fast_reply``).
 A motor whose data is not fresh keeps its previous values.
+
+Ordinary replies as they nearly always come (complete, in order, unstuffed, no error number)
+take :mod:`protocol.dxl.nominal`'s one-pass check and decode first, which writes exactly what
+this general pass would; anything else is judged here. The value, status and ERR arrays may be
+the caller's (``out``, ``status_out``, ``error_out``: e.g. a chain's place in a larger frame);
+``alerts`` counts the good-CRC replies whose ERR has the alert bit.
 """
 
 from __future__ import annotations
 
 import struct
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from enum import IntEnum
 from typing import NamedTuple
 
@@ -31,6 +37,7 @@ import numpy as np
 
 from protocol.dxl.constants import (
     BROADCAST_ID,
+    ERROR_ALERT_BIT,
     ERROR_NUMBER_MASK,
     HEADER,
     MAX_LENGTH,
@@ -40,6 +47,7 @@ from protocol.dxl.constants import (
 )
 from protocol.dxl.crc import crc16
 from protocol.dxl.errors import DxlArgumentError
+from protocol.dxl.nominal import nominal_replies
 from protocol.dxl.packet import check_id
 from protocol.dxl.stuffing import unstuff_into
 
@@ -87,11 +95,32 @@ def check_ids(ids: Sequence[int]) -> tuple[int, ...]:
     return out
 
 
+def _output(given: np.ndarray | None, n: int, dtype: type, name: str) -> np.ndarray:
+    """A new zero array of ``n`` ``dtype`` entries, or ``given`` checked to be one (a view
+    the caller keeps, e.g. its place in a larger frame)."""
+    if given is None:
+        return np.zeros(n, dtype=dtype)
+    if given.shape != (n,) or given.dtype != dtype or not given.flags.c_contiguous:
+        raise DxlArgumentError(
+            f"output array for {name} is {given.dtype} {given.shape}, not {n} contiguous "
+            f"{np.dtype(dtype)}"
+        )
+    return given
+
+
 class SyncReadDecoder:
     """Decoder of the replies to one (Fast) Sync Read; see the module docstring."""
 
     def __init__(
-        self, ids: Sequence[int], length: int, fields: Sequence[Field], *, fast: bool = False
+        self,
+        ids: Sequence[int],
+        length: int,
+        fields: Sequence[Field],
+        *,
+        fast: bool = False,
+        out: Mapping[str, np.ndarray] | None = None,
+        status_out: np.ndarray | None = None,
+        error_out: np.ndarray | None = None,
     ) -> None:
         self.ids = check_ids(ids)
         if not 1 <= length <= MAX_LENGTH:
@@ -99,6 +128,7 @@ class SyncReadDecoder:
         self.length = length
         self.fast = fast
         n = len(self.ids)
+        given = dict(out) if out is not None else {}
         self.values: dict[str, np.ndarray] = {}
         plan = []
         for field in fields:
@@ -106,16 +136,25 @@ class SyncReadDecoder:
             fmt = _FORMATS.get((size, bool(signed)))
             if fmt is None or name in self.values or not 0 <= offset <= length - size:
                 raise DxlArgumentError(f"field {field} does not fit a {length}-byte block")
-            self.values[name] = np.zeros(n, dtype=np.int64)
+            self.values[name] = _output(given.pop(name, None), n, np.int64, name)
             plan.append((struct.Struct(fmt).unpack_from, offset, memoryview(self.values[name])))
+        if given:
+            raise DxlArgumentError(f"output arrays for fields not in the block: {sorted(given)}")
         self._plan = tuple(plan)
-        self.status = np.full(n, _TIMEOUT, dtype=np.uint8)
-        self.error = np.zeros(n, dtype=np.uint8)
+        self._outs = tuple(out for _, _, out in plan)
+        self.status = _output(status_out, n, np.uint8, "status")
+        self.status.fill(_TIMEOUT)
+        self.error = _output(error_out, n, np.uint8, "error")
+        self.error.fill(0)
         self._status = memoryview(self.status)
         self._error = memoryview(self.error)
         self._index = {dxl_id: i for i, dxl_id in enumerate(self.ids)}
         self._scratch = bytearray(MAX_LENGTH)  # holds any unstuffed body LEN allows
         self._fast_length = 1 + n * (length + 4)
+        # Ordinary replies as they nearly always come, checked and decoded in one pass.
+        self._nominal = None if fast else nominal_replies(self.ids, length, fields, (_OK, _ALERT))
+        #: Motors whose ERR byte (of a reply with a good CRC) has the alert bit, last decode.
+        self.alerts = 0
 
     def field(self, name: str) -> np.ndarray:
         """The preallocated array of one field (raw register units), indexed like ``ids``."""
@@ -124,6 +163,11 @@ class SyncReadDecoder:
     def decode(self, data: bytes | bytearray, nbytes: int = -1) -> int:
         """Decode ``data[:nbytes]`` (all of it if ``nbytes < 0``); return the fresh motor count."""
         end = len(data) if nbytes < 0 else min(nbytes, len(data))
+        nominal = self._nominal
+        if nominal is not None and nominal.decode(data, end, self._outs, self._status, self._error):
+            self.alerts = nominal.alerts
+            return len(self.ids)
+        self.alerts = 0
         self.status.fill(_TIMEOUT)
         self.error.fill(0)
         if self.fast:
@@ -164,6 +208,8 @@ class SyncReadDecoder:
             pos = stop
             err = buf[p + 8]
             error[i] = err
+            if err & ERROR_ALERT_BIT:
+                self.alerts += 1
             if err & ERROR_NUMBER_MASK:
                 status[i] = _DEVICE
             elif length == data_length + 4 and buf.find(STUFF_TRIGGER, p + 7, stop - 2) < 0:
@@ -211,6 +257,8 @@ class SyncReadDecoder:
             computed = crc16(buf, crc_from, crc_at, register)
             crc_from, register = crc_at, received
             err = buf[seg]
+            if computed == received and buf[seg + 1] == ids[i] and err & ERROR_ALERT_BIT:
+                self.alerts += 1
             if computed != received:
                 status[i] = _CRC
             elif buf[seg + 1] != ids[i]:

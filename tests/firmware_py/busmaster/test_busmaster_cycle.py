@@ -218,3 +218,36 @@ def test_the_chains_share_one_read_deadline() -> None:
             wire.timeouts.clear()
         bus.read(state.joints, state.chains, 0)
         assert tuple(wire.timeouts[0] for wire in wires) == expected, step_ns
+
+
+def test_the_nominal_short_paths_read_what_the_general_ones_read() -> None:
+    """Two identical robots, one bus master with its decoders' nominal pass switched off (and
+    so its frame's general conversion): the same joint states, cycle by cycle, through
+    corrupted replies, a silent motor and its return."""
+    robots = [EmulatedRobot(held=True, seed=4) for _ in range(2)]
+    buses = [started(robot) for robot in robots]
+    for chain in buses[1].chains:
+        chain.decoder._nominal = None
+    states = [RobotState.create(20, 3) for _ in range(2)]
+    command = JointCommand.create(20)
+    rng = np.random.default_rng(9)
+    for k in range(60):
+        angles = rng.uniform(-1.0, 1.0, 20)
+        for robot in robots:
+            for joint, angle in zip(robot.joints.values(), angles, strict=True):
+                joint.angle_rad = float(angle)
+            if k == 20:
+                for chain in robot.chains.values():
+                    for dxl_id in chain.ids():
+                        chain.faults.corrupt_reply(dxl_id, probability=0.2)
+            if k == 40:
+                for chain in robot.chains.values():
+                    for dxl_id in chain.ids():
+                        chain.faults.corrupt_reply(dxl_id, probability=0.0)
+        for bus, robot, state in zip(buses, robots, states, strict=True):
+            cycle(bus, robot, state, command)
+        a, b = (s.joints for s in states)
+        for name in ("position_rad", "velocity_rad_s", "current_a", "missing", "error_flags"):
+            assert getattr(a, name).tobytes() == getattr(b, name).tobytes(), (k, name)
+        assert states[0].chains.errors.tolist() == states[1].chains.errors.tolist()
+    assert states[0].chains.errors.sum() > 0  # the corrupted replies were met

@@ -264,3 +264,45 @@ def test_python_can_allocates_a_few_blocks_per_message(link: Link) -> None:
     per_message = (sys.getallocatedblocks() - start) / 700
     assert all(message is not None for message in held)
     assert 1.0 <= per_message <= 8.0, per_message
+
+
+def _vector_frame(layout_index: int, values: tuple[float, float, float], counter: int) -> bytes:
+    return encode(LAYOUTS[layout_index], values, counter)[0]
+
+
+def test_several_frames_of_a_stream_in_one_drain_leave_the_last_good_one(link: Link) -> None:
+    """Values, last good cycle and saturation are the newest good frame's; every frame is
+    counted (received, saturated) in between, and a bad newest frame does not count."""
+    gyro = LAYOUTS[0]
+    frames = [
+        _vector_frame(0, (0.1, 0.2, 0.3), 1),
+        _vector_frame(0, (40.0, 0.0, 0.0), 2),  # saturated (+-32.767 rad/s)
+        _vector_frame(0, (-0.5, 0.25, 1.0), 3),
+    ]
+    corrupt = bytearray(_vector_frame(0, (9.0, 9.0, 9.0), 4))
+    corrupt[0] ^= 0x01
+    for data in (*frames, bytes(corrupt)):
+        link.sim_bus.send(can.Message(arbitration_id=gyro.arbitration_id, data=data,
+                                      is_extended_id=False))  # fmt: skip
+    assert link.reader.update(5) == 4
+    state = link.reader.state
+    assert state.angular_velocity_in_imu_rad_s.tolist() == list(
+        decode(gyro.arbitration_id, frames[2]).values
+    )
+    assert state.frames_received[0] == 4 and state.crc_errors[0] == 1
+    assert state.saturated_frames[0] == 1 and not state.saturated[0]
+    assert state.last_good_cycle[0] == 5 and state.last_counter[0] == 3
+
+
+def test_drain_copies_into_arrays_of_another_kind_too(link: Link) -> None:
+    """The byte copies need float64 arrays of the state's shapes; others get np.copyto's."""
+    robot, other = _robot(), _robot()
+    other.sensors.imu.gyro_rad_s = np.zeros(3, dtype=np.float32)
+    link.cycles(2, first=0)
+    link.reader.drain(robot, 2)
+    link.reader.drain(other, 2)
+    assert link.reader._views is False  # the second robot could not take byte copies
+    state = link.reader.state
+    assert robot.sensors.imu.gyro_rad_s.tolist() == state.angular_velocity_in_imu_rad_s.tolist()
+    assert np.allclose(other.sensors.imu.gyro_rad_s, state.angular_velocity_in_imu_rad_s)
+    assert other.sensors.ft_right.torque_nm.tolist() == state.torque_in_sensor_nm[1].tolist()

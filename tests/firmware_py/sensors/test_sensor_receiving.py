@@ -7,7 +7,7 @@ from functools import partial
 import can
 import pytest
 
-from firmware_py.sensors.receiving import poller_for
+from firmware_py.sensors.receiving import poller_for, taker_for
 from sim_bus.sensors import new_virtual_channel
 
 
@@ -87,3 +87,47 @@ def test_a_shut_down_bus_raises_like_recv() -> None:
         receiver.recv(0.0)
     with pytest.raises(can.CanOperationError):
         poll()
+
+
+@pytest.mark.parametrize("filters", [False, True])
+def test_take_gives_the_messages_the_poll_gives(filters: bool) -> None:
+    """``take`` (the virtual bus's batch shortcut, or poll by poll with filters) returns what
+    polling until None or the limit returns, and leaves the rest for the next take."""
+    channel = new_virtual_channel("test-receiving-take")
+    sender, taken, polled = (can.Bus(interface="virtual", channel=channel) for _ in range(3))
+    try:
+        if filters:
+            for bus in (taken, polled):
+                bus.set_filters([{"can_id": 0x400, "can_mask": 0x700}])
+        take, poll = taker_for(taken), poller_for(polled)
+        assert isinstance(take, partial) == filters
+        _send(sender, range(0x3FC, 0x40C))
+        out: list[can.Message | None] = [None] * 8
+        expected: list[int | None] = []
+        for _ in range(10):  # with filters, each filtered message ends one take (a None)
+            count = take(out, 5)
+            got = _ids(out[:count])
+            want = []
+            for _ in range(5):
+                message = poll()
+                if message is None:
+                    break
+                want.append(message.arbitration_id)
+            assert got == want
+            expected += got
+        assert expected == ([i for i in range(0x3FC, 0x40C) if i >= 0x400] if filters
+                            else list(range(0x3FC, 0x40C)))  # fmt: skip
+    finally:
+        for bus in (sender, taken, polled):
+            bus.shutdown()
+
+
+def test_take_on_a_shut_down_bus_raises_as_recv_does() -> None:
+    sender, receiver = _pair()
+    take = taker_for(receiver)
+    receiver.shutdown()
+    try:
+        with pytest.raises(can.CanOperationError):
+            take([None], 1)
+    finally:
+        sender.shutdown()

@@ -88,3 +88,50 @@ def test_a_separate_state_is_copied_field_by_field() -> None:
     telemetry.bind(RobotState.create(20, 3), JointCommand.create(20))
     assert "joint_position_rad" in telemetry.copied_fields
     assert len(telemetry.copied_fields) == 27
+
+
+def test_scalar_fields_are_written_as_numpy_writes_them() -> None:
+    """The memoryview stores of the scalar fields give the record bytes numpy's element
+    assignment gives, for the types the stages hand over (ints, bools, IntEnums, floats,
+    numpy scalars)."""
+    from firmware_py.telemetry.writer import _SCALAR_FIELDS
+
+    schema = TelemetrySchema(20, 3)
+    telemetry = RingTelemetry(schema, TimeBase.SIM, slot_count=4)
+    reference = RingTelemetry(schema, TimeBase.SIM, slot_count=4)
+    robot, command, timing = RobotState.create(20, 3), JointCommand.create(20), CycleTiming()
+    safety = Safety(JointLimits.uniform(20))
+    rng = np.random.default_rng(8)
+    for k in range(200):
+        timing.cycle, timing.wake_ns = k, int(rng.integers(0, 2**62))
+        timing.slack_ns, timing.lateness_ns = int(rng.integers(-(2**40), 2**40)), -k
+        timing.period_ns, timing.skipped_total, timing.overruns = 5_000_000 + k, k // 7, k // 3
+        robot.plan.step_index = np.uint32(k) if k % 2 else k
+        robot.plan.support_phase = SupportPhase(k % 3)
+        robot.plan.remaining_step_time_s = float(rng.normal()) if k % 3 else np.float64(0.25)
+        robot.plan.step_timing_optimised = bool(k % 2)
+        robot.estimate.push_count = k
+        robot.estimate.push_last_size_m = float(rng.normal())
+        robot.estimate.push_last_time_ns = int(rng.integers(0, 2**62))
+        safety.state = RuntimeState(k % 7)
+        safety.last_event, safety.fault_event = SafetyEvent(k % 5), SafetyEvent((k + 1) % 5)
+        safety.faulty_motor_id, safety.faulty_bit = int(rng.integers(0, 256)), k % 8
+        command.mode = CommandMode(k % 3)
+        compute_ns = int(rng.integers(0, 10**7))
+        telemetry.publish(robot, command, timing, safety, compute_ns)
+        views = reference.record.views
+        values = dict(zip(_SCALAR_FIELDS, (
+            timing.cycle, timing.wake_ns, safety.state, command.mode, timing.slack_ns,
+            timing.lateness_ns, timing.period_ns, timing.skipped_total, timing.overruns,
+            compute_ns, robot.plan.step_index, robot.plan.support_phase,
+            robot.plan.remaining_step_time_s, robot.plan.step_timing_optimised,
+            robot.estimate.push_count, robot.estimate.push_last_size_m,
+            robot.estimate.push_last_time_ns, safety.last_event, safety.fault_event,
+            safety.faulty_motor_id, safety.faulty_bit,
+        ), strict=True))  # fmt: skip
+        reference.bind(robot, command)
+        for view, source in reference._arrays:
+            np.copyto(view, source)
+        for name, value in values.items():
+            views[name][0] = value  # numpy's element assignment
+        assert bytes(telemetry.record.buffer) == bytes(reference.record.buffer), k

@@ -8,7 +8,7 @@ from dynamixel_sdk import Protocol2PacketHandler
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from protocol.dxl.crc import BYTE_TABLE, crc16, crc16_bytewise
+from protocol.dxl.crc import BYTE_TABLE, PrefixedCrc, crc16, crc16_bytewise
 from protocol.dxl.errors import DxlArgumentError
 
 
@@ -83,3 +83,22 @@ def test_bytes_and_views_give_the_same_crc(data: bytes, start: int, end: int, cr
     assert crc16(bytearray(data), start, end, crc) == expected
     assert crc16(memoryview(data), start, end, crc) == expected
     assert crc16(np.frombuffer(data, dtype=np.uint8), start, end, crc) == expected
+
+
+def test_prefixed_crc_is_crc16_of_data_with_that_prefix() -> None:
+    rng = np.random.default_rng(5)
+    for _ in range(2000):
+        length = int(rng.integers(1, 80))
+        prefix = rng.integers(0, 256, int(rng.integers(1, length + 1)), dtype=np.uint8).tobytes()
+        crc = PrefixedCrc(prefix, length)
+        for _ in range(3):
+            tail = rng.integers(0, 256, length - len(prefix) + 5, dtype=np.uint8).tobytes()
+            data = bytearray(prefix + tail)  # bytes past ``length`` are not the CRC's
+            assert crc(data) == crc16(data, 0, length) == crc_bitwise(bytes(data[:length]))
+
+
+def test_prefixed_crc_arguments() -> None:
+    with pytest.raises(DxlArgumentError, match="prefix"):
+        PrefixedCrc(b"", 4)
+    with pytest.raises(DxlArgumentError, match="prefix"):
+        PrefixedCrc(b"abcde", 4)

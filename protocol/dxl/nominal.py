@@ -1,0 +1,180 @@
+"""The replies of an ordinary Sync Read as they come when nothing went wrong, in one pass.
+
+Every cycle a chain's replies normally arrive complete, in list order, back to back, unstuffed,
+each with its expected header, ID, LEN and INST and an ERR byte without an error number. For
+exactly that case :class:`NominalReplies` checks and decodes them with a few calls instead of a
+search for each header and a call per field: one count of ``FF FF FD`` (the headers' only:
+nothing stuffed), ``bytes.startswith`` of each reply's 8-byte prefix (``FF FF FD 00``, ID,
+LEN, INST 0x55: the same for every cycle), one ``struct`` unpack of the ERR and data bytes as
+CRC words, the CRC continued from the register the constant prefix leaves (computed once per
+motor), and one ``struct`` unpack of every field of every reply.
+:meth:`NominalReplies.decode` either finds every reply nominal and writes every motor's values,
+ERR byte and status (what :class:`~protocol.dxl.hotpath_read.SyncReadDecoder`'s general pass
+writes for such bytes, bit for bit), or writes nothing and returns False: the general pass then
+judges the bytes, as it always did. Little-endian machines only (the CRC words are native
+``uint16``, the CRC's word table is kept in that order); elsewhere :func:`nominal_replies`
+returns None. Nothing that outlives a call is allocated.
+"""
+
+from __future__ import annotations
+
+import struct
+import sys
+from collections.abc import Sequence
+from typing import NamedTuple
+
+from protocol.dxl.constants import PACKET_START, STATUS_INSTRUCTION, STUFF_TRIGGER
+from protocol.dxl.crc import BYTE_TABLE, WORD_TABLE, crc16
+
+#: Bytes of a status packet around its data: header 4, ID, LEN 2, INST, ERR, CRC 2.
+_OVERHEAD = 11
+_PREFIX = 8  # header, ID, LEN, INST: constant for a motor's replies; ERR follows
+_ALERT_BIT = 0x80
+
+
+class _Field(NamedTuple):
+    offset: int
+    size: int
+    signed: bool
+
+
+_CODES = {(1, False): "B", (1, True): "b", (2, False): "H", (2, True): "h", (4, False): "I",
+          (4, True): "i"}  # fmt: skip
+
+
+def _block_format(length: int, fields: Sequence[_Field]) -> str | None:
+    """``struct`` codes of one block's fields in offset order with pad bytes between, or None
+    if two fields overlap."""
+    codes, at = [], 0
+    for field in fields:
+        if field.offset < at:
+            return None
+        codes.append("x" * (field.offset - at) + _CODES[(field.size, field.signed)])
+        at = field.offset + field.size
+    return "".join(codes) + "x" * (length - at)
+
+
+def nominal_replies(
+    ids: Sequence[int],
+    length: int,
+    fields: Sequence[tuple[str, int, int, bool]],
+    statuses: tuple[int, int],
+) -> NominalReplies | None:
+    """The fast path for ordinary replies of ``length``-byte blocks (``statuses``: the codes
+    of OK and ALERT), or None where it does not apply (a big-endian machine, overlapping
+    fields)."""
+    by_offset = sorted((_Field(f[1], f[2], bool(f[3])), k) for k, f in enumerate(fields))
+    block = _block_format(length, [f for f, _ in by_offset])
+    if sys.byteorder != "little" or block is None:
+        return None
+    return NominalReplies(ids, length, block, tuple(k for _, k in by_offset), statuses)
+
+
+class NominalReplies:
+    """Check-and-decode of nominal replies (see the module docstring).
+
+    ``block`` is one block's ``struct`` codes, ``order[j]`` the index (in the decoder's field
+    list) of its j-th field; ``statuses`` the codes of OK and ALERT. ``alerts`` is the number
+    of replies whose ERR has the alert bit, after a successful :meth:`decode`.
+    """
+
+    def __init__(
+        self,
+        ids: Sequence[int],
+        length: int,
+        block: str,
+        order: tuple[int, ...],
+        statuses: tuple[int, int],
+    ) -> None:
+        self.ids = tuple(ids)
+        self._ok, self._alert = statuses
+        self.alerts = 0
+        n = len(self.ids)
+        self.reply_size = _OVERHEAD + length
+        self.size = n * self.reply_size
+        status_length = (length + 4).to_bytes(2, "little")
+        self._prefixes = tuple(
+            PACKET_START + bytes((dxl_id,)) + status_length + bytes((STATUS_INSTRUCTION,))
+            for dxl_id in self.ids
+        )
+        # The CRC covers header to data (9 + length bytes); its words are crc16's (paired
+        # from the header's first byte), the first four (the prefix) the same for every reply
+        # of a motor: the register they leave is computed once, byte-swapped as crc16's word
+        # loop keeps it on a little-endian machine. An odd last byte takes one byte step.
+        self._registers = tuple(
+            ((crc >> 8) | (crc << 8)) & 0xFFFF for crc in (crc16(p) for p in self._prefixes)
+        )
+        body = 1 + length  # ERR and data: the CRC's bytes after the prefix
+        self._odd_at = _PREFIX + body - 1 if body & 1 else -1
+        self._crc_at = _PREFIX + body
+        self._words = struct.Struct(f"<{body // 2}H").unpack_from
+        self._values = struct.Struct("<" + f"9x{block}2x" * n).unpack_from
+        self._order = order
+        self._field_count = len(order)
+        self._zeros = bytes(n)
+        self._headers = n
+
+    def decode(
+        self,
+        buf: bytes | bytearray,
+        end: int,
+        outs: Sequence[memoryview],
+        status: memoryview,
+        error: memoryview,
+    ) -> bool:
+        """If ``buf[:end]`` starts with every motor's nominal reply, write each field into
+        ``outs`` (decoder field order, one entry per motor), ERR into ``error`` and OK or
+        ALERT into ``status`` and return True; else write nothing and return False."""
+        if end < self.size:
+            return False
+        # Every reply's header holds one FF FF FD, and occurrences cannot overlap (FD is not
+        # FF): one more anywhere means a stuffed (or malformed) body, for the general pass to
+        # unstuff or reject (it may also be only a CRC byte next to data: the general pass's
+        # answer is the same then).
+        if buf.count(STUFF_TRIGGER, 0, self.size) != self._headers:
+            return False
+        words, table, step = self._words, WORD_TABLE, self.reply_size
+        odd_at, crc_at = self._odd_at, self._crc_at
+        alerts = 0
+        p = 0
+        for prefix, reg in zip(self._prefixes, self._registers, strict=True):
+            if not buf.startswith(prefix, p):
+                return False
+            for word in words(buf, p + _PREFIX):  # crc16's loop, from the prefix's register
+                reg = table[reg ^ word]
+            if odd_at < 0:
+                # The register holds the CRC byte-swapped: its high byte is the CRC's low
+                # byte, which comes first on the wire.
+                if reg != buf[p + crc_at] << 8 | buf[p + crc_at + 1]:
+                    return False
+            # The odd byte's step on the swapped register gives the CRC itself.
+            elif (reg & 0xFF00) ^ BYTE_TABLE[(reg & 0xFF) ^ buf[p + odd_at]] != (
+                buf[p + crc_at] | buf[p + crc_at + 1] << 8
+            ):
+                return False
+            err = buf[p + _PREFIX]
+            if err & ~_ALERT_BIT:  # an error number: a DEVICE status, the general pass's
+                return False
+            if err:
+                alerts += 1
+            p += step
+        values = self._values(buf, 0)
+        count, motors = self._field_count, range(len(self.ids))
+        # Element stores by index: no slices of the values (a small tuple made per cycle can
+        # be recycled by the interpreter into objects that live on, which the allocation
+        # check then counts as the firmware's).
+        for j, field in enumerate(self._order):
+            out = outs[field]
+            for i in motors:
+                out[i] = values[j + i * count]
+        self.alerts = alerts
+        if alerts or self._ok:
+            ok, alert = self._ok, self._alert
+            for i in range(len(self.ids)):
+                err = buf[i * step + _PREFIX]
+                error[i] = err
+                status[i] = alert if err else ok
+        else:  # no alert: every ERR 0, every status OK (0)
+            error[:] = self._zeros
+            status[:] = self._zeros
+        return True
