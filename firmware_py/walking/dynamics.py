@@ -65,10 +65,16 @@ class DynamicsFeedforward:
         self.ankle_pitch_index = [names.index(legs[s].joints[4]) for s in SIDES]
         self.ankle_roll_index = [names.index(legs[s].joints[5]) for s in SIDES]
         self._v_index = model.index.v_index
+        # Views made once (a slice is a new array object each time it is taken).
+        self._sole_views = [model.placement_views(frame) for frame in self._sole_ids]
+        self._jacobian_rows = [self.jacobians[0], self.jacobians[1]]
+        self._jacobian_base_t = [j[:, 0:6].T for j in self._jacobian_rows]
+        self._tau_base = self.tau[0:6]
+        self._q_position, self._q_quaternion = self.q[0:3], self.q[3:7]
+        self._v_linear, self._v_angular, self._a_linear = self.v[0:3], self.v[3:6], self.a[0:3]
         self._rotation = np.zeros((3, 3))
         self._vec = np.zeros(3)
         self._jt_f = np.zeros(nv)
-        self._total = np.zeros(6)
         self._joint_scratch = np.zeros(len(names))
 
     def set_state(
@@ -83,16 +89,17 @@ class DynamicsFeedforward:
         """The measured configuration. The pelvis position does not change the dynamics
         (uniform gravity); it places the soles and CoPs in world."""
         q, v = self.q, self.v
-        q[0:3] = pelvis_position_in_world_m
-        q[3:7] = quaternion_pelvis_to_world_xyzw
-        self.model.index.joints_into_q(joint_position_rad, q)
-        self.model.index.joints_into_v(joint_velocity_rad_s, v)
+        np.copyto(self._q_position, pelvis_position_in_world_m)
+        np.copyto(self._q_quaternion, quaternion_pelvis_to_world_xyzw)
+        index = self.model.index
+        index.joints_into_q(joint_position_rad, q)
+        index.joints_into_v(joint_velocity_rad_s, v)
         # Scalar maths into a preallocated matrix: a pin.Quaternion per cycle leaves blocks
         # alive (seen by the allocation test).
-        rotation_from_quaternion(float(q[6]), float(q[3]), float(q[4]), float(q[5]),
-                                 self._rotation)
-        np.matmul(linear_velocity_in_world_m_s, self._rotation, out=v[0:3])
-        np.matmul(angular_velocity_in_world_rad_s, self._rotation, out=v[3:6])
+        x, y, z, w = self._q_quaternion.tolist()
+        rotation_from_quaternion(w, x, y, z, self._rotation)
+        np.matmul(linear_velocity_in_world_m_s, self._rotation, out=self._v_linear)
+        np.matmul(angular_velocity_in_world_rad_s, self._rotation, out=self._v_angular)
 
     def compute(
         self,
@@ -108,34 +115,35 @@ class DynamicsFeedforward:
         model, data, q = self.model.model, self.model.data, self.q
         pin.computeJointJacobians(model, data, q)
         pin.updateFramePlacements(model, data)
+        jacobians, tau, wrench = self._jacobian_rows, self.tau, self.wrench
         for i, frame in enumerate(self._sole_ids):
-            self.jacobians[i] = pin.getFrameJacobian(model, data, frame, LOCAL_WORLD_ALIGNED)
-            placement = data.oMf[frame]
-            self.sole_position[i] = placement.translation
-            self.sole_rotation[i] = placement.rotation
-        a = self.a
-        a.fill(0.0)
-        np.matmul(base_acceleration_in_world_m_s2, self._rotation, out=a[0:3])
-        a[self._v_index] = joint_acceleration_rad_s2
-        np.copyto(self.tau, pin.rnea(model, data, q, self.v, a))
+            np.copyto(jacobians[i], pin.getFrameJacobian(model, data, frame, LOCAL_WORLD_ALIGNED))
+            translation, rotation = self._sole_views[i]
+            np.copyto(self.sole_position[i], translation)
+            np.copyto(self.sole_rotation[i], rotation)
+        # ``a``: the base's angular rows stay zero (set once); the rest is overwritten here.
+        np.matmul(base_acceleration_in_world_m_s2, self._rotation, out=self._a_linear)
+        self.a[self._v_index] = joint_acceleration_rad_s2
+        np.copyto(tau, pin.rnea(model, data, q, self.v, self.a))
         # The whole base wrench as if carried by one sole: the stance foot, or the right foot
         # in double support before the split.
         stance = 1 if support == 1 else 0
-        solve_into(self.jacobians[stance][:, 0:6].T, self.tau[0:6], self.wrench[stance])
         other = 1 - stance
-        self.wrench[other].fill(0.0)
+        solve_into(self._jacobian_base_t[stance], self._tau_base, wrench[stance])
+        wrench[other].fill(0.0)
         self.force_share[stance], self.force_share[other] = 1.0, 0.0
-        self._cop_of(stance, self.wrench[stance], self.cop_dynamics_in_world)
+        self._cop_of(stance, wrench[stance], self.cop_dynamics_in_world)
         if support == 2:
             self._split(stance, other)
         else:
             self.cop_target_in_world[stance] = self.cop_dynamics_in_world
             self.cop_target_in_world[other] = self.sole_position[other, 0:2]
-        np.matmul(self.wrench[0], self.jacobians[0], out=self._jt_f)
-        np.subtract(self.tau, self._jt_f, out=self.tau)
-        np.matmul(self.wrench[1], self.jacobians[1], out=self._jt_f)
-        np.subtract(self.tau, self._jt_f, out=self.tau)
-        self.model.index.joints_from_v(self.tau, tau_out_nm)
+        # Right foot first, then left. In single support the unloaded foot's zero wrench is
+        # left out: its J^T F is zero (the Jacobian is finite) and changes no torque.
+        for side in (0, 1) if support == 2 else (stance,):
+            np.matmul(wrench[side], jacobians[side], out=self._jt_f)
+            np.subtract(tau, self._jt_f, out=tau)
+        self.model.index.joints_from_v(tau, tau_out_nm)
         return tau_out_nm
 
     def _cop_of(self, side: int, wrench: np.ndarray, out: np.ndarray) -> None:
@@ -151,34 +159,35 @@ class DynamicsFeedforward:
 
     def _split(self, first: int, second: int) -> None:
         """Share the total wrench (now all on ``first``) between both feet by its CoP."""
-        total = self._total
-        np.copyto(total, self.wrench[first])
-        # Python floats throughout (bit for bit the numpy scalar arithmetic they replace).
-        fx, fy, fz, _, _, yaw_total = total.tolist()
-        pa, pb = self.sole_position[first].tolist(), self.sole_position[second].tolist()
+        # Python floats throughout (bit for bit the numpy scalar arithmetic they replace),
+        # each array written once.
+        fx, fy, fz, _, _, yaw_total = self.wrench[first].tolist()
+        soles = self.sole_position.tolist()
+        pa, pb = soles[first], soles[second]
         u = self.cop_dynamics_in_world.tolist()
         share_b = cop_distance_share(u, pa, pb)
         ex, ey = pb[0] - pa[0], pb[1] - pa[1]
-        shares = (1.0 - share_b, share_b)
-        self.force_share[first], self.force_share[second] = shares
+        share_a = 1.0 - share_b
         off_x = u[0] - (pa[0] + share_b * ex)
         off_y = u[1] - (pa[1] + share_b * ey)
         hx, hy = self.foot_half_extent_m
         dx, dy = min(max(off_x, -hx), hx), min(max(off_y, -hy), hy)
+        rows, targets = [[], []], [[], []]
         yaw_feet = 0.0
-        for side, share, p in ((first, shares[0], pa), (second, shares[1], pb)):
-            self.cop_target_in_world[side, 0] = p[0] + dx
-            self.cop_target_in_world[side, 1] = p[1] + dy
+        for side, share, p in ((first, share_a, pa), (second, share_b, pb)):
+            targets[side] = [p[0] + dx, p[1] + dy]
             w0, w1, w2 = share * fx, share * fy, share * fz
             w5 = dx * w1 - dy * w0
-            w = self.wrench[side]
-            w[0], w[1], w[2], w[3], w[4], w[5] = w0, w1, w2, dy * w2, -dx * w2, w5
-            # Yaw moment of this foot's force about the first sole (where ``total`` is).
+            rows[side] = [w0, w1, w2, dy * w2, -dx * w2, w5]
+            # Yaw moment of this foot's force about the first sole (where the total is).
             rx, ry = p[0] - pa[0], p[1] - pa[1]
             yaw_feet += w5 + rx * w1 - ry * w0
         residual = yaw_total - yaw_feet
-        for side, share in ((first, shares[0]), (second, shares[1])):
-            self.wrench[side, 5] += share * residual
+        rows[first][5] += share_a * residual
+        rows[second][5] += share_b * residual
+        self.wrench[:] = rows
+        self.cop_target_in_world[:] = targets
+        self.force_share[first], self.force_share[second] = share_a, share_b
 
     def ankle_cop_feedback(
         self,
@@ -229,7 +238,7 @@ def solve_into(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
     """
     if _SOLVE1 is not None:
         with np.errstate(invalid="ignore"):  # a singular system is judged below, not warned
-            _SOLVE1(a, b, signature="dd->d", out=out)
+            _SOLVE1(a, b, out=out)  # float64 in: numpy picks the "dd->d" loop itself
         if math.isfinite(sum(out.tolist())):  # a non-finite entry makes the sum non-finite
             return out
     np.copyto(out, np.linalg.solve(a, b))

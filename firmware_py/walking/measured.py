@@ -14,6 +14,8 @@ white noise and bias would otherwise enter the feedback directly).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from firmware_py.estimation.quaternion import rotation_from_quaternion
@@ -32,28 +34,31 @@ class MeasuredState:
         self.foot_force_z_n = np.zeros(2)
         self.foot_loaded = np.zeros(2, dtype=bool)
         self.time_s = 0.0
+        self._quaternion_out = memoryview(self.quaternion_xyzw)
+        self._cop_rows = (self.cop_feet_in_world_m[0], self.cop_feet_in_world_m[1])
 
     def update(self, state: RobotState, contact_force_n: float) -> None:
         """Read the cycle's IMU, F/T and CoP estimates and the clock."""
         source = self.attitude
         if source is not None:
-            w, x, y, z = source.pelvis_quaternion_wxyz
-            gyro = source.pelvis_angular_velocity_rad_s
+            quaternion, gyro = source.pelvis_quaternion_wxyz, source.pelvis_angular_velocity_rad_s
         else:
-            w, x, y, z = state.sensors.imu.quaternion_wxyz
-            gyro = state.sensors.imu.gyro_rad_s
-        norm = float(np.sqrt(w * w + x * x + y * y + z * z))
+            quaternion, gyro = state.sensors.imu.quaternion_wxyz, state.sensors.imu.gyro_rad_s
+        # Python floats: numpy's float64 arithmetic (sqrt correctly rounded in both), cheaper.
+        w, x, y, z = quaternion.tolist()
+        norm = math.sqrt(w * w + x * x + y * y + z * z)
         if norm < 1e-9:
             w, x, y, z, norm = 1.0, 0.0, 0.0, 0.0, 1.0
         w, x, y, z = w / norm, x / norm, y / norm, z / norm
-        q = self.quaternion_xyzw
-        q[0], q[1], q[2], q[3] = x, y, z, w
+        out = self._quaternion_out
+        out[0], out[1], out[2], out[3] = x, y, z, w
         r = rotation_from_quaternion(w, x, y, z, self.rotation_pelvis_to_world)
         np.matmul(r, gyro, out=self.angular_velocity_in_world_rad_s)
-        estimate = state.estimate
-        self.cop_feet_in_world_m[0] = estimate.cop_right_in_world_m
-        self.cop_feet_in_world_m[1] = estimate.cop_left_in_world_m
-        self.foot_force_z_n[0] = state.sensors.ft_right.force_n[2]
-        self.foot_force_z_n[1] = state.sensors.ft_left.force_n[2]
-        np.greater(self.foot_force_z_n, contact_force_n, out=self.foot_loaded)
+        estimate, sensors = state.estimate, state.sensors
+        cop = self._cop_rows
+        cop[0][:] = estimate.cop_right_in_world_m
+        cop[1][:] = estimate.cop_left_in_world_m
+        forces = self.foot_force_z_n
+        forces[0], forces[1] = sensors.ft_right.force_n[2], sensors.ft_left.force_n[2]
+        np.greater(forces, contact_force_n, out=self.foot_loaded)
         self.time_s = state.time_ns * 1e-9
