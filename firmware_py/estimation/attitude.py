@@ -84,6 +84,9 @@ class AttitudeFilter:
         self.gyro_bias_rad_s = np.zeros(3)
         self.angular_velocity_rad_s = np.zeros(3)
         self._gyro_sum = np.zeros(3)
+        # Element writes of Python floats into memoryviews: the cheapest (the same values).
+        self._bias_out = memoryview(self.gyro_bias_rad_s)
+        self._rate_out = memoryview(self.angular_velocity_rad_s)
         self.reset()
 
     def reset(self, quaternion_wxyz: np.ndarray | None = None) -> None:
@@ -124,7 +127,7 @@ class AttitudeFilter:
             self._initialise(specific_force_m_s2, imu_quaternion_wxyz)
         weight = 1.0
         if acceleration_in_world_m_s2 is not None:
-            ax, ay = acceleration_in_world_m_s2[0:2].tolist()
+            ax, ay, _ = acceleration_in_world_m_s2.tolist()  # no slice to make
             horizontal = math.hypot(ax, ay)
             weight = max(0.0, 1.0 - horizontal / c.horizontal_accel_gate_m_s2)
         ex, ey, ez, norm = tilt_error(q, specific_force_m_s2)
@@ -132,19 +135,21 @@ class AttitudeFilter:
         startup = not self._startup_done
         kp = (c.startup_tilt_gain_per_s if startup else c.tilt_gain_per_s) * weight
         gx, gy, gz = gyro_rad_s.tolist()
-        if startup:
-            self._accumulate_still_gyro(gx, gy, gz)
-        else:
+        if not startup:
             ki_dt = c.bias_gain_per_s2 * weight * dt_s
             b = self.gyro_bias_rad_s
             limit = c.max_bias_rad_s
             bx, by, bz = b.tolist()
-            b[0] = min(limit, max(-limit, bx - ki_dt * ex))
-            b[1] = min(limit, max(-limit, by - ki_dt * ey))
-            b[2] = min(limit, max(-limit, bz - ki_dt * ez))
-        bx, by, bz = self.gyro_bias_rad_s.tolist()
+            bx = min(limit, max(-limit, bx - ki_dt * ex))
+            by = min(limit, max(-limit, by - ki_dt * ey))
+            bz = min(limit, max(-limit, bz - ki_dt * ez))
+            bias = self._bias_out
+            bias[0], bias[1], bias[2] = bx, by, bz
+        else:
+            self._accumulate_still_gyro(gx, gy, gz)
+            bx, by, bz = self.gyro_bias_rad_s.tolist()
         rx, ry, rz = gx - bx, gy - by, gz - bz
-        rate = self.angular_velocity_rad_s
+        rate = self._rate_out
         rate[0], rate[1], rate[2] = rx, ry, rz
         integrate_quaternion_wxyz(q, rx + kp * ex, ry + kp * ey, rz + kp * ez, dt_s)
         self.elapsed_s += dt_s

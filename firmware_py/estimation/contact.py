@@ -57,18 +57,21 @@ class FootContacts:
     def update(self, left_vertical_force_n: float, right_vertical_force_n: float) -> None:
         """New contact states from the two vertical forces [N]."""
         c = self.config
+        on, off = c.on_force_n, c.off_force_n
+        in_contact, below = self.in_contact, self._below
         for i, force in ((LEFT, left_vertical_force_n), (RIGHT, right_vertical_force_n)):
-            before = self.in_contact[i]
-            now = contact_with_hysteresis(before, force, c.on_force_n, c.off_force_n)
+            before = in_contact[i]
+            # contact_with_hysteresis, inlined (a call per foot and cycle saved)
+            now = force >= off if before else force > on
             if before and not now:
-                self._below[i] += 1
-                now = self._below[i] < c.lift_off_cycles
+                below[i] += 1
+                now = below[i] < c.lift_off_cycles
             if now:
-                self._below[i] = 0 if force >= c.off_force_n else self._below[i]
-            self.in_contact[i] = now
+                below[i] = 0 if force >= off else below[i]
+            in_contact[i] = now
             self.touched_down[i] = now and not before
             self.lifted_off[i] = before and not now
-            self.support_weight[i] = max(0.0, force - c.off_force_n) if now else 0.0
+            self.support_weight[i] = max(0.0, force - off) if now else 0.0
 
     @property
     def loaded(self) -> bool:

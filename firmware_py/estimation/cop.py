@@ -26,12 +26,21 @@ def cop_in_sensor_frame(
     ``force_n`` [N] and ``torque_nm`` [N m]: foot on leg, at the sensor origin, sensor axes;
     ``force_n[2]`` must be non-zero.
     """
-    fx, fy, fz = float(force_n[0]), float(force_n[1]), float(force_n[2])
-    d = sensor_height_m
-    out[0] = -(float(torque_nm[1]) + fx * d) / fz
-    out[1] = (float(torque_nm[0]) - fy * d) / fz
-    out[2] = -d
+    out[0], out[1] = cop_xy_in_sensor_frame(
+        float(force_n[0]), float(force_n[1]), float(force_n[2]),
+        float(torque_nm[0]), float(torque_nm[1]), sensor_height_m,
+    )  # fmt: skip
+    out[2] = -sensor_height_m
     return out
+
+
+def cop_xy_in_sensor_frame(
+    fx: float, fy: float, fz: float, tx: float, ty: float, sensor_height_m: float
+) -> tuple[float, float]:
+    """:func:`cop_in_sensor_frame`'s x and y [m] from the force [N] and the torque's x and y
+    [N m] as Python floats (the estimator has them as floats already; ``fz`` non-zero)."""
+    d = sensor_height_m
+    return -(ty + fx * d) / fz, (tx - fy * d) / fz
 
 
 def point_in_world(
@@ -73,9 +82,17 @@ def combine_cops_xy(
 
     Weights are the vertical forces [N] (>= 0, not both zero); ``out`` may alias an input.
     """
+    out[0], out[1] = weighted_mean_xy(
+        float(cop_a_xy_m[0]), float(cop_a_xy_m[1]), weight_a,
+        float(cop_b_xy_m[0]), float(cop_b_xy_m[1]), weight_b,
+    )  # fmt: skip
+    return out
+
+
+def weighted_mean_xy(
+    ax: float, ay: float, weight_a: float, bx: float, by: float, weight_b: float
+) -> tuple[float, float]:
+    """:func:`combine_cops_xy` of Python floats: ``(w_a a + w_b b) / (w_a + w_b)`` [m]."""
     total = weight_a + weight_b
     wa, wb = weight_a / total, weight_b / total
-    x = wa * float(cop_a_xy_m[0]) + wb * float(cop_b_xy_m[0])
-    y = wa * float(cop_a_xy_m[1]) + wb * float(cop_b_xy_m[1])
-    out[0], out[1] = x, y
-    return out
+    return wa * ax + wb * bx, wa * ay + wb * by

@@ -37,18 +37,22 @@ from firmware_py.estimation.com_filter import ComStateFilter
 from firmware_py.estimation.config import EstimatorConfig
 from firmware_py.estimation.contact import LEFT, RIGHT, SIDES, FootContacts
 from firmware_py.estimation.cop import (
-    combine_cops_xy,
-    cop_in_sensor_frame,
+    cop_xy_in_sensor_frame,
     sensor_height_above_sole_m,
+    weighted_mean_xy,
 )
 from firmware_py.estimation.external_force import BelowSensorMomentum, ExternalForceObserver
 from firmware_py.estimation.level import LevelCalibration
 from firmware_py.estimation.odometry import LegOdometry
-from firmware_py.estimation.push import PushDetector, dcm_error_m, unexplained_dcm_rate_m_s
+from firmware_py.estimation.push import (
+    PushDetector,
+    dcm_error_xy_m,
+    unexplained_dcm_rate_xy_m_s,
+)
 from firmware_py.estimation.quaternion import (
     align_up_wxyz,
     align_yaw_wxyz,
-    quaternion_multiply_wxyz,
+    quaternion_product,
 )
 from firmware_py.estimation.stance_tilt import StanceTilt, soles_axis_in_imu, soles_up_in_imu
 from firmware_py.model import RobotModel
@@ -117,20 +121,34 @@ class StateEstimator:
         self.v = np.zeros(model.nv)
         self.foot_vertical_force_n = [0.0, 0.0]  # LEFT, RIGHT: world z [N], this cycle
         self._cop_in_sensor_feet = np.zeros((2, 3))  # rows LEFT, RIGHT: sensor frame [m]
-        self._cop_in_world = np.zeros(3)
+        self._cop_rotated = np.zeros(3)  # a foot's CoP in sensor frame, turned to world
         self._force_in_world_n = np.zeros(3)
         self.sensor_force_in_world_n = np.zeros(3)  # both F/T forces added, world axes [N]
         # Fixed: the mounting rotation as rows of floats (the scalar maths in _kinematics).
         rows = self._rotation_imu_to_pelvis.tolist()
+        self._imu_in_pelvis_conjugate = tuple(self._imu_in_pelvis_conjugate_wxyz.tolist())
+        self._pelvis_quaternion_out = memoryview(self.pelvis_quaternion_wxyz)
         self._imu_to_pelvis_rows = tuple(tuple(row) for row in rows)
         self._pelvis_rotation = model.placement_views(model.pelvis_frame_id)[1]
         self._v_linear = self.v[0:3]
+        self._v_angular_out = memoryview(self.v)[3:6]
+        self._v_index = model.index.v_index
         # Outputs as memoryviews: element writes of Python floats and byte copies are cheaper
         # than numpy's (the same values).
         self._specific_force_out = memoryview(self.specific_force_m_s2)
         self._pelvis_rate_out = memoryview(self.pelvis_angular_velocity_rad_s)
         self._base_velocity_out = memoryview(self.base_velocity_in_world_m_s)
-        self._cop_out = memoryview(self._cop_in_world)
+        # Rows of the odometry's outputs and of the sensor-frame CoPs as views made once.
+        od = self.odometry
+        self._ft_rotations = (od.rotation_ft_to_world[LEFT], od.rotation_ft_to_world[RIGHT])
+        self._ft_bottom_rows = (od.rotation_ft_to_world[LEFT, 2],
+                                od.rotation_ft_to_world[RIGHT, 2])  # fmt: skip
+        self._ft_positions = (od.ft_in_world_m[LEFT], od.ft_in_world_m[RIGHT])
+        self._sole_positions = (od.sole_in_world_m[LEFT], od.sole_in_world_m[RIGHT])
+        self._cop_in_sensor_rows = (self._cop_in_sensor_feet[LEFT],
+                                    self._cop_in_sensor_feet[RIGHT])  # fmt: skip
+        self._cop_in_sensor_out = tuple(memoryview(row) for row in self._cop_in_sensor_rows)
+        self._sensor_force_out = memoryview(self.sensor_force_in_world_n)
 
     def _fixed_geometry(self) -> tuple[tuple[np.ndarray, np.ndarray], tuple[float, float]]:
         """The IMU's mounting in the pelvis (conjugate quaternion w x y z, rotation IMU ->
@@ -178,7 +196,9 @@ class StateEstimator:
             self.com.acceleration_m_s2 if started else None,
         )
         left, right = state.sensors.ft_left, state.sensors.ft_right
-        left_z, right_z = float(left.force_n[2]), float(right.force_n[2])
+        # The F/T forces as Python floats once (float(f[i])'s values), for every use below.
+        forces = left.force_n.tolist(), right.force_n.tolist()
+        left_z, right_z = forces[LEFT][2], forces[RIGHT][2]
         self.contacts.update(left_z, right_z)
         self._kinematics(state)
         if not self.level.done and self._level(
@@ -191,7 +211,7 @@ class StateEstimator:
             np.subtract(self.odometry.com_in_world_m, self._com_before_m, out=self._com_before_m)
             self.com.shift(self._com_before_m)
         odometry, e = self.odometry, state.estimate
-        self._measured_cop(e, left, right)
+        self._measured_cop(e, forces, left.torque_nm, right.torque_nm)
         if self.level.done:  # after the calibration: the accelerometer's own tilt is right
             self.stance_tilt.update(attitude.quaternion_wxyz, (left_z, right_z),
                                     self._cop_in_sensor_feet, dt_s)
@@ -219,11 +239,13 @@ class StateEstimator:
             self.sensor_force_in_world_n,
             dt_s,
         )
-        error = dcm_error_m(e.dcm_in_world_m, state.plan.dcm_desired_in_world_m)
-        rate = unexplained_dcm_rate_m_s(
-            e.com_position_in_world_m, com.acceleration_m_s2, e.cop_measured_in_world_m,
-            self.omega_per_s,
-        )  # fmt: skip
+        # The push criteria of Python floats (dcm_error_m's and unexplained_dcm_rate_m_s's
+        # numbers; the estimate's x y arrays have 2 entries)
+        (cx, cy, _), (ax, ay, _) = com.position_m.tolist(), com.acceleration_m_s2.tolist()
+        (dx, dy), (gx, gy) = e.dcm_in_world_m.tolist(), state.plan.dcm_desired_in_world_m.tolist()
+        px, py = e.cop_measured_in_world_m.tolist()
+        error = dcm_error_xy_m(dx, dy, gx, gy)
+        rate = unexplained_dcm_rate_xy_m_s(cx, cy, ax, ay, px, py, self.omega_per_s)
         contacts = self.contacts
         self.push.update(
             error, rate, state.time_ns, dt_s, e, self.external_force.horizontal_n,
@@ -233,10 +255,10 @@ class StateEstimator:
 
     def _kinematics(self, state: RobotState) -> None:
         """The pelvis attitude and rate from the IMU's, then the leg odometry."""
-        quaternion_multiply_wxyz(
-            self.attitude.quaternion_wxyz,
-            self._imu_in_pelvis_conjugate_wxyz,
-            self.pelvis_quaternion_wxyz,
+        # quaternion_multiply_wxyz's Python floats, the fixed mounting's converted once
+        q = self._pelvis_quaternion_out
+        q[0], q[1], q[2], q[3] = quaternion_product(
+            self.attitude.quaternion_wxyz.tolist(), self._imu_in_pelvis_conjugate
         )
         # Python floats: numpy's matmul of the column-major rotation (a plain sum from 0.0 in
         # index order, no BLAS), bit for bit, without its call.
@@ -280,69 +302,77 @@ class StateEstimator:
     def _sensor_forces_in_world(self, left: ForceTorqueState, right: ForceTorqueState) -> None:
         """Both F/T forces in world axes (each turned with its foot's estimated orientation),
         added into ``sensor_force_in_world_n``."""
-        rotations = self.odometry.rotation_ft_to_world
         total, one = self.sensor_force_in_world_n, self._force_in_world_n
-        rotations[LEFT].dot(left.force_n, out=total)  # np.matmul's BLAS call, cheaper
-        rotations[RIGHT].dot(right.force_n, out=one)
-        total += one
+        # np.matmul's BLAS calls, cheaper; the in-place add in Python floats (numpy's
+        # element-wise adds, without the ufunc call)
+        self._ft_rotations[LEFT].dot(left.force_n, out=total)
+        self._ft_rotations[RIGHT].dot(right.force_n, out=one)
+        (lx, ly, lz), (rx, ry, rz) = total.tolist(), one.tolist()
+        out = self._sensor_force_out
+        out[0], out[1], out[2] = lx + rx, ly + ry, lz + rz
 
     def _measured_cop(
-        self, e: EstimateState, left: ForceTorqueState, right: ForceTorqueState
+        self, e: EstimateState, forces: tuple[list[float], list[float]],
+        left_torque_nm: np.ndarray, right_torque_nm: np.ndarray,
     ) -> None:
-        odometry = self.odometry
-        forces = self.foot_vertical_force_n
-        for i, sensor, out in ((LEFT, left, e.cop_left_in_world_m),
-                               (RIGHT, right, e.cop_right_in_world_m)):  # fmt: skip
-            rotation = odometry.rotation_ft_to_world[i]
-            fx, fy, fz = sensor.force_n.tolist()
-            _, _, (r20, r21, r22) = rotation.tolist()
+        """Each foot's vertical force in world and CoP (in its sensor frame, kept for the
+        stance tilt, and in world), and the combined CoP; ``forces`` the F/T forces (LEFT,
+        RIGHT) as Python floats [N], the torques [N m] in sensor axes."""
+        weights = self.contacts.support_weight
+        vertical = self.foot_vertical_force_n
+        cops = [0.0, 0.0, 0.0, 0.0]  # x, y of LEFT, then of RIGHT [m], world
+        for i, torque in ((LEFT, left_torque_nm), (RIGHT, right_torque_nm)):
+            fx, fy, fz = forces[i]
             # vertical_force_in_world_n in Python floats (its numpy scalar maths, bit for bit)
-            forces[i] = r20 * fx + r21 * fy + r22 * fz
-            if self.contacts.support_weight[i] > 0.0:  # carrying: its CoP is defined
-                cop = self._cop_in_sensor_feet[i]  # kept for the stance tilt
-                cop_in_sensor_frame(sensor.force_n, sensor.torque_nm, self.sensor_height_m[i],
-                                    cop)  # fmt: skip
+            r20, r21, r22 = self._ft_bottom_rows[i].tolist()
+            vertical[i] = r20 * fx + r21 * fy + r22 * fz
+            if weights[i] > 0.0:  # carrying: its CoP is defined
+                tx, ty, _ = torque.tolist()
+                d = self.sensor_height_m[i]
+                x, y = cop_xy_in_sensor_frame(fx, fy, fz, tx, ty, d)
+                cop = self._cop_in_sensor_out[i]  # cop_in_sensor_frame's row, in floats
+                cop[0], cop[1], cop[2] = x, y, -d
                 # point_in_world: the rotation by ndarray.dot (the BLAS call np.matmul makes
                 # for this row-major matrix, without matmul's overhead: the same numbers),
                 # the translation added in Python floats.
-                rotation.dot(cop, out=self._cop_in_world)
-                (px, py, pz), (tx, ty, tz) = (self._cop_in_world.tolist(),
-                                              odometry.ft_in_world_m[i].tolist())  # fmt: skip
-                world = self._cop_out
-                world[0], world[1], world[2] = px + tx, py + ty, pz + tz
-                out[0], out[1] = world[0], world[1]
+                self._ft_rotations[i].dot(self._cop_in_sensor_rows[i], out=self._cop_rotated)
+                (px, py, _), (tx, ty, _) = (self._cop_rotated.tolist(),
+                                            self._ft_positions[i].tolist())  # fmt: skip
+                cops[2 * i], cops[2 * i + 1] = px + tx, py + ty
             else:
-                sole = odometry.sole_in_world_m[i].tolist()
-                out[0], out[1] = sole[0], sole[1]
+                cops[2 * i], cops[2 * i + 1], _ = self._sole_positions[i].tolist()
+        lx, ly, rx, ry = cops
+        left_out, right_out = e.cop_left_in_world_m, e.cop_right_in_world_m
+        left_out[0], left_out[1], right_out[0], right_out[1] = lx, ly, rx, ry
         # Weighted by the vertical forces of the feet that carry weight; with none (in the
-        # air, or a landing's bounce) the last measured CoP is held.
-        weights = self.contacts.support_weight
-        if self.contacts.loaded:
-            combine_cops_xy(
-                e.cop_left_in_world_m,
-                max(forces[LEFT], 0.0) if weights[LEFT] > 0.0 else 0.0,
-                e.cop_right_in_world_m,
-                max(forces[RIGHT], 0.0) if weights[RIGHT] > 0.0 else 0.0,
-                e.cop_measured_in_world_m,
-            )
+        # air, or a landing's bounce) the last measured CoP is held. combine_cops_xy of the
+        # floats just written.
+        if weights[LEFT] > 0.0 or weights[RIGHT] > 0.0:  # contacts.loaded, without its call
+            out = e.cop_measured_in_world_m
+            out[0], out[1] = weighted_mean_xy(
+                lx, ly, max(vertical[LEFT], 0.0) if weights[LEFT] > 0.0 else 0.0,
+                rx, ry, max(vertical[RIGHT], 0.0) if weights[RIGHT] > 0.0 else 0.0,
+            )  # fmt: skip
 
     def _write_com_and_velocity(self, state: RobotState) -> None:
         """CoM, its velocity and the DCM into the estimate; the base velocity and ``v``."""
         e = state.estimate
         com = self.com
-        memoryview(e.com_position_in_world_m)[:] = memoryview(com.position_m)
-        memoryview(e.com_velocity_in_world_m_s)[:] = memoryview(com.velocity_m_s)
         inverse_omega = 1.0 / self.omega_per_s
-        (px, py, _), (vx, vy, vz) = com.position_m.tolist(), com.velocity_m_s.tolist()
+        (px, py, pz), (vx, vy, vz) = com.position_m.tolist(), com.velocity_m_s.tolist()
+        # np.copyto's values, written from the floats (no memoryviews of the estimate's
+        # arrays to make every cycle)
+        position, velocity = e.com_position_in_world_m, e.com_velocity_in_world_m_s
+        position[0], position[1], position[2] = px, py, pz
+        velocity[0], velocity[1], velocity[2] = vx, vy, vz
         e.dcm_in_world_m[0] = px + vx * inverse_omega
         e.dcm_in_world_m[1] = py + vy * inverse_omega
         # The CoM's velocity is the pelvis origin's plus the one with the origin held.
         rx, ry, rz = self.odometry.com_velocity_relative_m_s.tolist()
         base = self._base_velocity_out
         base[0], base[1], base[2] = vx - rx, vy - ry, vz - rz
-        v = self.v
         # ndarray.dot: the BLAS call np.matmul makes for a vector times this column-major
         # rotation (the same numbers), a third of its cost.
         self.base_velocity_in_world_m_s.dot(self._pelvis_rotation, out=self._v_linear)
-        v[3:6] = self.pelvis_angular_velocity_rad_s
-        self.model.index.joints_into_v(state.joints.velocity_rad_s, v)
+        self._v_angular_out[:] = self._pelvis_rate_out  # v[3:6] = the rate, as bytes
+        self.v[self._v_index] = state.joints.velocity_rad_s  # joints_into_v, inlined

@@ -107,35 +107,41 @@ class BelowSensorMomentum:
         self._masses = (float(self.masses_kg[0]), float(self.masses_kg[1]))
         self.momentum_kg_m_s = np.zeros(3)
         self._offset_m = np.zeros(3)
-        self._rotations = tuple(model.placement_views(frame)[1] for frame in self._ft_ids)
-        self._com_in_sensor = tuple(tuple(row) for row in self.com_in_sensor_m.tolist())
+        # Per part, made once: its frame, its rotation (a view of pinocchio's placement), its
+        # CoM in the sensor frame and its mass as Python floats.
+        self._parts = tuple(
+            (frame, model.placement_views(frame)[1], tuple(com), mass)
+            for frame, com, mass in zip(self._ft_ids, self.com_in_sensor_m.tolist(),
+                                        self._masses, strict=True)
+        )  # fmt: skip
+        self._offset_out = memoryview(self._offset_m)
+        self._momentum_out = memoryview(self.momentum_kg_m_s)
 
     def update(self, com_velocity_relative_m_s: np.ndarray) -> np.ndarray:
         """``q`` into ``momentum_kg_m_s`` from ``c_dot`` with the base origin held [m/s]."""
-        model, data, offset = self.model.model, self.model.data, self._offset_m
+        model, data = self.model.model, self.model.data
         total = self.total_kg
         cx, cy, cz = com_velocity_relative_m_s.tolist()  # plain floats: cheaper arithmetic
         qx, qy, qz = -total * cx, -total * cy, -total * cz
-        for i in (0, 1):
-            frame = self._ft_ids[i]
+        rx = ry = rz = 0.0
+        for frame, rotation, (sx, sy, sz), m in self._parts:
             motion = pin.getFrameVelocity(model, data, frame, LOCAL_WORLD_ALIGNED)
             # The sensor's rotation (column-major) times the part's CoM offset: numpy's matmul
             # of such a matrix is a plain sum from 0.0 in index order (no BLAS), so these
             # Python floats are its numbers, bit for bit.
-            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = self._rotations[i].tolist()
-            sx, sy, sz = self._com_in_sensor[i]
+            (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
             rx = 0.0 + r00 * sx + r01 * sy + r02 * sz
             ry = 0.0 + r10 * sx + r11 * sy + r12 * sz
             rz = 0.0 + r20 * sx + r21 * sy + r22 * sz
-            offset[0], offset[1], offset[2] = rx, ry, rz  # kept for inspection
             vx, vy, vz, wx, wy, wz = motion.vector.tolist()  # linear, angular: one array
-            m = self._masses[i]
             qx += m * (vx + wy * rz - wz * ry)
             qy += m * (vy + wz * rx - wx * rz)
             qz += m * (vz + wx * ry - wy * rx)
-        out = self.momentum_kg_m_s
+        offset = self._offset_out  # the last part's, kept for inspection
+        offset[0], offset[1], offset[2] = rx, ry, rz
+        out = self._momentum_out
         out[0], out[1], out[2] = qx, qy, qz
-        return out
+        return self.momentum_kg_m_s
 
 
 class ExternalForceObserver:
@@ -166,6 +172,8 @@ class ExternalForceObserver:
         self._residuals = np.zeros((3, 3))  # the last three r, rows: newest first
         self._history_rows = memoryview(self._residuals.reshape(-1))
         self._raw_force_out = memoryview(self.raw_force_in_world_n)
+        self._force_out = memoryview(self.force_in_world_n)
+        self._bias_out = memoryview(self.bias_xy_n)
         self._previous = np.zeros(6)  # the last cycle's rate [m/s], then its q [kg m/s]
         self._previous_rate_m_s = self._previous[0:3]
         self._previous_momentum = self._previous[3:6]
@@ -219,37 +227,41 @@ class ExternalForceObserver:
         previous = self._previous_out  # np.copyto's values, from the floats read above
         previous[0], previous[1], previous[2] = rx, ry, rz
         previous[3], previous[4], previous[5] = qx, qy, qz
-        self._filter(residual, dt_s)
+        fx, fy, fz = self._filter(residual, dt_s)
         self.elapsed_s += dt_s
-        self._learn_bias(dt_s)
-        (fx, fy, fz), (bx, by) = self.raw_force_in_world_n.tolist(), self.bias_xy_n.tolist()
-        out = self.force_in_world_n
+        bx, by = self._learn_bias(fx, fy, dt_s)
+        out = self._force_out
         out[0], out[1], out[2] = fx - bx, fy - by, fz
         self.horizontal_n = math.hypot(fx - bx, fy - by)
 
-    def _filter(self, residual: tuple[float, float, float], dt_s: float) -> None:
-        """``f_hat += K dt (median of the last three r - f_hat)``; ``residual`` this cycle's r."""
-        f_hat = self._raw_force_out
+    def _filter(self, residual: tuple[float, float, float],
+                dt_s: float) -> tuple[float, float, float]:
+        """``f_hat += K dt (median of the last three r - f_hat)``; ``residual`` this cycle's r.
+        Returns the new ``f_hat`` [N] (``raw_force_in_world_n``) as Python floats."""
         one, two, _ = self._residuals.tolist()  # the last r, the one before
         rows = self._history_rows  # the rows shifted down as byte copies, the new one on top
         rows[6:9] = rows[3:6]
         rows[3:6] = rows[0:3]
         rows[0], rows[1], rows[2] = residual
         gain = min(self.config.gain_per_s * dt_s, 1.0)
-        median = self.config.median_of_three
-        estimate = self.raw_force_in_world_n.tolist()
-        for k in (0, 1, 2):
-            value = median_of_three(residual[k], one[k], two[k]) if median else residual[k]
-            f_hat[k] = estimate[k] + gain * (value - estimate[k])
+        (ex, ey, ez), (rx, ry, rz) = self.raw_force_in_world_n.tolist(), residual
+        if self.config.median_of_three:  # median_of_three's min and max, inlined
+            rx = max(min(rx, one[0]), min(max(rx, one[0]), two[0]))
+            ry = max(min(ry, one[1]), min(max(ry, one[1]), two[1]))
+            rz = max(min(rz, one[2]), min(max(rz, one[2]), two[2]))
+        fx, fy, fz = ex + gain * (rx - ex), ey + gain * (ry - ey), ez + gain * (rz - ez)
+        f_hat = self._raw_force_out
+        f_hat[0], f_hat[1], f_hat[2] = fx, fy, fz
+        return fx, fy, fz
 
-    def _learn_bias(self, dt_s: float) -> None:
+    def _learn_bias(self, fx: float, fy: float, dt_s: float) -> tuple[float, float]:
         """Running mean over the first ``bias_initial_s``, then the slow filter (paused while
-        the compensated force is large)."""
+        the compensated force is large); ``(fx, fy)`` the horizontal ``f_hat`` [N]. Returns
+        the offset ``bias_xy_n`` [N] as Python floats."""
+        bx, by = self.bias_xy_n.tolist()
         tau = self.config.bias_time_constant_s
         if tau is None:
-            return
-        f_hat, bias = self.raw_force_in_world_n, self.bias_xy_n
-        (fx, fy, _), (bx, by) = f_hat.tolist(), bias.tolist()
+            return bx, by
         dx, dy = fx - bx, fy - by
         self._cycles += 1
         if self.elapsed_s <= self.config.bias_initial_s:
@@ -257,6 +269,8 @@ class ExternalForceObserver:
         elif math.hypot(dx, dy) < self.config.bias_freeze_force_n:
             weight = min(dt_s / tau, 1.0)
         else:
-            return
-        bias[0] = bx + weight * dx
-        bias[1] = by + weight * dy
+            return bx, by
+        bx, by = bx + weight * dx, by + weight * dy
+        bias = self._bias_out
+        bias[0], bias[1] = bx, by
+        return bx, by

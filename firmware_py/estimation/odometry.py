@@ -77,6 +77,17 @@ class LegOdometry:
         self._q_out = memoryview(self.q)
         self._v_out = memoryview(self._v_relative)
         self._relative_out = memoryview(self._sole_relative_m.reshape(-1))
+        self._sole_bytes = tuple(memoryview(view) for view in self._sole_views)
+        self._com_velocity_bytes = memoryview(self._com_velocity)
+        self._com_velocity_out = memoryview(self.com_velocity_relative_m_s)
+        self._base_out = memoryview(self.base_position_in_world_m)
+        self._estimate_out = memoryview(self._estimate_m)
+        self._sole_out = memoryview(self.sole_in_world_m.reshape(-1))
+        self._ft_out = tuple(memoryview(row) for row in self.ft_in_world_m)
+        self._ft_rotation_out = tuple(self.rotation_ft_to_world)  # row views, made once
+        self._anchor_rows = tuple(self.anchor_in_world_m)  # row views, made once
+        self._anchor_out = tuple(memoryview(row) for row in self._anchor_rows)
+        self._com_out = memoryview(self.com_in_world_m)
 
     def reset(self) -> None:
         """Forget the anchors: the next update places the feet as at start-up."""
@@ -110,13 +121,17 @@ class LegOdometry:
         pin.updateFramePlacements(model, data)
         self._relative_rates(wx, wy, wz)
         relative = self._relative_out
-        relative[0:3] = memoryview(self._sole_views[LEFT])
-        relative[3:6] = memoryview(self._sole_views[RIGHT])
+        left, right = self._sole_bytes
+        relative[0:3] = left
+        relative[3:6] = right
+        # The soles' relative positions as Python floats once, for the steps below.
+        soles = self._sole_relative_m.tolist()
         if not self.initialised:
             self._place_on_ground()
             self.initialised = True
+            base = self.base_position_in_world_m.tolist()
         else:
-            self._base_from_stance(contacts)
+            base = self._base_from_stance(contacts, soles)
             for i in (LEFT, RIGHT):
                 if contacts.touched_down[i]:
                     np.add(
@@ -124,13 +139,13 @@ class LegOdometry:
                         self.base_position_in_world_m,
                         out=self.anchor_in_world_m[i],
                     )
-            self._lighter_feet_follow(contacts)
-        self._write_outputs()
+            self._lighter_feet_follow(contacts, soles, base)
+        self._write_outputs(soles, base)
 
     def _relative_rates(self, wx: float, wy: float, wz: float) -> None:
         """CoM velocity with the base origin held, and the rate of (CoM - IMU) [m/s], from the
         pelvis rate ``(wx, wy, wz)`` in pelvis axes [rad/s]."""
-        memoryview(self.com_velocity_relative_m_s)[:] = memoryview(self._com_velocity)
+        self._com_velocity_out[:] = self._com_velocity_bytes  # np.copyto's bytes
         # The IMU point moves with the pelvis: omega_world x (p_imu - p_base). Python floats:
         # numpy's matmul of the column-major rotation (a plain sum from 0.0 in index order, no
         # BLAS) and the scalar maths, bit for bit, without a numpy call per operation.
@@ -157,71 +172,88 @@ class LegOdometry:
         base[2] = self.config.ground_height_m - min(float(rel[LEFT, 2]), float(rel[RIGHT, 2]))
         np.add(rel, base, out=self.anchor_in_world_m)
 
-    def _base_from_stance(self, contacts: FootContacts) -> None:
-        """Weighted mean of ``anchor_i - r_i`` over the feet standing since before this cycle.
+    def _base_from_stance(
+        self, contacts: FootContacts, soles: list[list[float]]
+    ) -> list[float] | tuple[float, float, float]:
+        """Weighted mean of ``anchor_i - r_i`` over the feet standing since before this cycle,
+        into ``base_position_in_world_m`` and returned as Python floats [m]; ``soles`` the
+        ``r_i`` (``_sole_relative_m`` as Python floats).
 
         Feet that touched down just now have no anchor yet; with none standing, hold the base.
         """
+        # the flags and weights as locals: read twice per foot
+        in_contact, touched_down, weights = (contacts.in_contact, contacts.touched_down,
+                                             contacts.support_weight)  # fmt: skip
+        standing = (in_contact[LEFT] and not touched_down[LEFT],
+                    in_contact[RIGHT] and not touched_down[RIGHT])  # fmt: skip
         total = 0.0
         count = 0
         for i in (LEFT, RIGHT):
-            if contacts.in_contact[i] and not contacts.touched_down[i]:
+            if standing[i]:
                 count += 1
-                total += contacts.support_weight[i]
+                total += weights[i]
         if count == 0:
             self._estimate_m[:] = 0.0
-            return
-        anchors, relative = self.anchor_in_world_m.tolist(), self._sole_relative_m.tolist()
+            return self.base_position_in_world_m.tolist()
+        anchors = self.anchor_in_world_m.tolist()
         ex = ey = ez = 0.0
         for i in (LEFT, RIGHT):
-            if contacts.in_contact[i] and not contacts.touched_down[i]:
+            if standing[i]:
                 # Equal weights when every standing foot is at the lift-off force.
-                w = contacts.support_weight[i] / total if total > 0.0 else 1.0 / count
-                a, r = anchors[i], relative[i]
+                w = weights[i] / total if total > 0.0 else 1.0 / count
+                a, r = anchors[i], soles[i]
                 ex += w * (a[0] - r[0])
                 ey += w * (a[1] - r[1])
                 ez += w * (a[2] - r[2])
-        estimate = self._estimate_m
+        estimate = self._estimate_out
         estimate[0], estimate[1], estimate[2] = ex, ey, ez
-        memoryview(self.base_position_in_world_m)[:] = memoryview(estimate)  # np.copyto's bytes
+        self._base_out[:] = estimate  # np.copyto's bytes
+        return ex, ey, ez
 
-    def _lighter_feet_follow(self, contacts: FootContacts) -> None:
-        """Pull each standing foot's anchor towards ``base + r_i`` by ``1 - w_i / w_max``."""
+    def _lighter_feet_follow(self, contacts: FootContacts, soles: list[list[float]],
+                             base: list[float] | tuple[float, float, float]) -> None:
+        """Pull each standing foot's anchor towards ``base + r_i`` by ``1 - w_i / w_max``
+        (``soles`` the ``r_i`` and ``base`` the base position as Python floats [m])."""
+        in_contact, weights = contacts.in_contact, contacts.support_weight
         heaviest = 0.0
         for i in (LEFT, RIGHT):
-            if contacts.in_contact[i]:
-                heaviest = max(heaviest, contacts.support_weight[i])
+            if in_contact[i]:
+                heaviest = max(heaviest, weights[i])
         if heaviest <= 0.0:
             return  # every standing foot at the lift-off force: nothing to prefer
-        base = self.base_position_in_world_m.tolist()
+        bx, by, bz = base
         for i in (LEFT, RIGHT):
-            if not contacts.in_contact[i]:
+            if not in_contact[i]:
                 continue
-            gain = 1.0 - contacts.support_weight[i] / heaviest
+            gain = 1.0 - weights[i] / heaviest
             if gain <= 0.0:
                 continue
-            anchor = self.anchor_in_world_m[i]
-            a, r = anchor.tolist(), self._sole_relative_m[i].tolist()
-            for k in range(3):
-                anchor[k] = a[k] + gain * ((base[k] + r[k]) - a[k])
+            (ax, ay, az), (rx, ry, rz) = self._anchor_rows[i].tolist(), soles[i]
+            anchor = self._anchor_out[i]
+            anchor[0] = ax + gain * ((bx + rx) - ax)
+            anchor[1] = ay + gain * ((by + ry) - ay)
+            anchor[2] = az + gain * ((bz + rz) - az)
 
-    def _write_outputs(self) -> None:
-        """Every frame position = relative position + base; q gets the base translation."""
-        base = self.base_position_in_world_m
-        bx, by, bz = base.tolist()
-        self._q_out[0:3] = memoryview(base)
+    def _write_outputs(self, soles: list[list[float]],
+                       base: list[float] | tuple[float, float, float]) -> None:
+        """Every frame position = relative position + base; q gets the base translation
+        (``soles`` and ``base`` as in :meth:`_lighter_feet_follow`)."""
+        bx, by, bz = base
+        self._q_out[0:3] = self._base_out
         # Python floats: the same additions as numpy's broadcast ``out=`` adds, element by
         # element, without their calls.
-        (lx, ly, lz), (rx, ry, rz) = self._sole_relative_m.tolist()
-        sole = self.sole_in_world_m
-        sole[0, 0], sole[0, 1], sole[0, 2] = lx + bx, ly + by, lz + bz
-        sole[1, 0], sole[1, 1], sole[1, 2] = rx + bx, ry + by, rz + bz
+        (lx, ly, lz), (rx, ry, rz) = soles
+        sole = self._sole_out
+        sole[0], sole[1], sole[2] = lx + bx, ly + by, lz + bz
+        sole[3], sole[4], sole[5] = rx + bx, ry + by, rz + bz
         for i in (LEFT, RIGHT):
             translation, rotation = self._ft_views[i]
             tx, ty, tz = translation.tolist()
-            ft = self.ft_in_world_m[i]
+            ft = self._ft_out[i]
             ft[0], ft[1], ft[2] = tx + bx, ty + by, tz + bz
-            np.copyto(self.rotation_ft_to_world[i], rotation)  # column-major -> row-major
+            # column-major -> row-major: np.copyto's copy, by item assignment (a third of
+            # copyto's cost)
+            self._ft_rotation_out[i][...] = rotation
         cx, cy, cz = self._com_in_base_m.tolist()
-        com = self.com_in_world_m
+        com = self._com_out
         com[0], com[1], com[2] = cx + bx, cy + by, cz + bz

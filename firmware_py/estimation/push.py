@@ -50,6 +50,11 @@ def dcm_error_m(dcm_in_world_m: np.ndarray, dcm_desired_in_world_m: np.ndarray) 
     """Horizontal distance [m] between the measured and the desired DCM."""
     x, y = dcm_in_world_m[0:2].tolist()  # Python floats: float(x[i])'s values
     desired_x, desired_y = dcm_desired_in_world_m[0:2].tolist()
+    return dcm_error_xy_m(x, y, desired_x, desired_y)
+
+
+def dcm_error_xy_m(x: float, y: float, desired_x: float, desired_y: float) -> float:
+    """:func:`dcm_error_m` of the DCMs' x and y [m] as Python floats."""
     return math.hypot(x - desired_x, y - desired_y)
 
 
@@ -64,10 +69,17 @@ def unexplained_dcm_rate_m_s(
     With ``xi = c + v / omega``: ``xi_dot = v + a / omega`` and ``omega (xi - p) = omega (c - p)
     + v``; the velocity cancels, leaving the acceleration the CoP does not explain, / omega.
     """
-    w = omega_per_s
     ax, ay = com_acceleration_xy_m_s2[0:2].tolist()  # Python floats: float(x[i])'s values
     cx, cy = com_xy_m[0:2].tolist()
     px, py = cop_xy_m[0:2].tolist()
+    return unexplained_dcm_rate_xy_m_s(cx, cy, ax, ay, px, py, omega_per_s)
+
+
+def unexplained_dcm_rate_xy_m_s(cx: float, cy: float, ax: float, ay: float, px: float,
+                                py: float, omega_per_s: float) -> float:
+    """:func:`unexplained_dcm_rate_m_s` of Python floats: the CoM [m], its acceleration
+    [m/s^2] and the CoP [m], x and y, and omega [1/s]."""
+    w = omega_per_s
     return math.hypot(ax / w - w * (cx - px), ay / w - w * (cy - py))
 
 

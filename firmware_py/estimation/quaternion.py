@@ -8,6 +8,7 @@ quaternion (x, y, z, w).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -37,13 +38,23 @@ def rotation_from_quaternion_wxyz(q: np.ndarray, out: np.ndarray) -> np.ndarray:
 
 def quaternion_multiply_wxyz(a: np.ndarray, b: np.ndarray, out: np.ndarray) -> np.ndarray:
     """Hamilton product ``a * b`` of (w, x, y, z) quaternions into ``out`` (may alias a or b)."""
-    aw, ax, ay, az = a.tolist()  # Python floats: the same values as float(a[i]), cheaper
-    bw, bx, by, bz = b.tolist()
-    out[0] = aw * bw - ax * bx - ay * by - az * bz
-    out[1] = aw * bx + ax * bw + ay * bz - az * by
-    out[2] = aw * by - ax * bz + ay * bw + az * bx
-    out[3] = aw * bz + ax * by - ay * bx + az * bw
+    # Python floats: the same values as float(a[i]), cheaper
+    out[0], out[1], out[2], out[3] = quaternion_product(a.tolist(), b.tolist())
     return out
+
+
+def quaternion_product(
+    a: Sequence[float], b: Sequence[float]
+) -> tuple[float, float, float, float]:
+    """Hamilton product ``a * b`` of (w, x, y, z) quaternions given as Python floats."""
+    aw, ax, ay, az = a
+    bw, bx, by, bz = b
+    return (
+        aw * bw - ax * bx - ay * by - az * bz,
+        aw * bx + ax * bw + ay * bz - az * by,
+        aw * by - ax * bz + ay * bw + az * bx,
+        aw * bz + ax * by - ay * bx + az * bw,
+    )
 
 
 def quaternion_from_tilt_wxyz(

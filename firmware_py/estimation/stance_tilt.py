@@ -64,13 +64,15 @@ class StanceTilt:
         self.flat = [False, False]  # which soles counted this cycle
         self.corrections = 0  # cycles with a correction, since construction
 
-    def _is_flat(self, i: int, vertical_force_n: float, cop_in_sole_m: np.ndarray) -> bool:
+    def _is_flat(self, i: int, vertical_force_n: float, cop_in_sole_m: list[float]) -> bool:
+        """Whether sole ``i`` carries enough [N] with its CoP (sensor frame [m], Python
+        floats) well inside it."""
         c = self.config
         if vertical_force_n < c.stance_min_force_n:
             return False
         hx, hy = self.half_extent_m[i]
         f = c.stance_cop_fraction
-        px, py, _ = cop_in_sole_m.tolist()
+        px, py, _ = cop_in_sole_m
         return abs(px) <= f * hx and abs(py) <= f * hy
 
     def _flat_soles_up(self) -> tuple[float, float, float]:
@@ -104,8 +106,10 @@ class StanceTilt:
         gain = self.config.stance_tilt_gain_per_s
         if gain <= 0.0:
             return False
-        for i in (0, 1):
-            self.flat[i] = self._is_flat(i, vertical_force_n[i], cop_in_sole_m[i])
+        cops = cop_in_sole_m.tolist()  # both rows as Python floats, one conversion
+        flat = self.flat
+        flat[0] = self._is_flat(0, vertical_force_n[0], cops[0])
+        flat[1] = self._is_flat(1, vertical_force_n[1], cops[1])
         if not (self.flat[0] or self.flat[1]):
             return False
         ux, uy, uz = self._flat_soles_up()

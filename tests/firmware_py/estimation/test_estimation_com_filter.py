@@ -7,16 +7,16 @@ import math
 import numpy as np
 import pytest
 
-from firmware_py.estimation.com_filter import (
+from firmware_py.estimation.com_filter import ComStateFilter
+from firmware_py.estimation.config import ComFilterConfig, EstimatorConfig
+from firmware_py.estimation.kalman import (
     ACCELERATION,
     POSITION,
     VELOCITY,
     ComKalmanFilter,
-    ComStateFilter,
     clip_like_numpy,
     constant_acceleration_model,
 )
-from firmware_py.estimation.config import ComFilterConfig, EstimatorConfig
 
 DT = 0.005
 OMEGA = EstimatorConfig().lip_omega_per_s

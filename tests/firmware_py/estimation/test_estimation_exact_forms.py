@@ -8,14 +8,11 @@ import numpy as np
 import pytest
 
 from firmware_py.estimation import StateEstimator
-from firmware_py.estimation.com_filter import (
-    ComKalmanFilter,
-    ComStateFilter,
-    constant_acceleration_model,
-)
+from firmware_py.estimation.com_filter import ComStateFilter
 from firmware_py.estimation.config import ComFilterConfig
 from firmware_py.estimation.contact import LEFT, RIGHT
 from firmware_py.estimation.cop import point_in_world, vertical_force_in_world_n
+from firmware_py.estimation.kalman import ComKalmanFilter, constant_acceleration_model
 from firmware_py.estimation.quaternion import rotation_from_quaternion
 from firmware_py.estimation.stance_tilt import soles_up_in_imu
 from firmware_py.model import RobotModel
