@@ -30,4 +30,9 @@ def test_bench_cycle_reports_compute_time_and_allocation_growth(
         assert isinstance(figures[key], int | float), key
     assert figures["compute_median_us"] > 0 and figures["baseline_median_us"] > 0
     assert figures["final_state"] == "OFF"
+    stages = figures["stages"]
+    for name in ("bus_read", "sensors", "estimate", "control", "safety", "bus_write"):
+        assert stages[name]["median_us"] > 0 and stages[name]["cycles_run"] == 100, name
+    assert 0 < stages["plan"]["cycles_run"] < 100  # the 10 Hz slot
     assert "compute median" in captured.err and "firmware blocks growth" in captured.err
+    assert "per stage, median us: bus_read" in captured.err

@@ -11,6 +11,8 @@ standing stages, telemetry records on (the Zenoh publisher off: no network in a 
   same run: the runtime with an idle estimator and a plain joint PD (the robot on its
   harness), i.e. the runtime's own share; ``ratio_to_baseline`` is what estimation and the
   whole-body controller add.
+* The same standing cycles split by stage (``stages``: median and mean per stage, I/O
+  excluded the same way; :mod:`tools.benchmarks.cycle_stages`).
 * Allocation: after warm-up (the executive freezes and disables the collector),
   ``sys.getallocatedblocks()`` at cycles S, S + N and S + 10 N of the whole loop, and, with
   ``tracemalloc``, the blocks still alive that were allocated outside the simulator (no
@@ -37,6 +39,7 @@ from protocol.robot import RobotDescription
 from protocol.telemetry.codes import RuntimeState
 from protocol.transport import Transport
 from sim_bus.robot import RobotSim, RobotSimConfig
+from tools.benchmarks.cycle_stages import StageTimer, format_split
 from tools.run_sim import LockstepRun
 
 GOAL_MEDIAN_US = 500.0
@@ -124,6 +127,7 @@ class TimedRun(LockstepRun):
         super().__init__(config, sim=sim, stages=stages)
         sim.transports = original
         self.compute_ns = np.zeros(START_CYCLE + cycles + 64, dtype=np.int64)
+        self.stages = StageTimer(len(self.compute_ns), list(self.timed.values()))
         self.cycle = 0
         self._exit_ns = 0
         self._spent_at_exit = 0
@@ -138,17 +142,23 @@ class TimedRun(LockstepRun):
             self.compute_ns[self.cycle - 1] = busy
         self.sim.advance(dt_ns)
         self.cycle += 1
+        if not self.stages.installed and self.app.executive is not None:
+            self.stages.install(self.app.executive)
+        self.stages.cycle = self.cycle - 1  # the cycle that runs now (compute_ns's index)
         self._spent_at_exit = self._spent()
         self._exit_ns = time.perf_counter_ns()
 
 
 def measure_compute(
     cycles: int, stages: StageFactory, sim_config: RobotSimConfig
-) -> tuple[np.ndarray, str]:
-    """Per-cycle compute times [ns] of ``cycles`` standing cycles, and the final state."""
+) -> tuple[np.ndarray, str, dict[str, dict[str, float]]]:
+    """Per-cycle compute times [ns] of ``cycles`` standing cycles, the final state and the
+    split by stage (:class:`~tools.benchmarks.cycle_stages.StageTimer`)."""
     with TimedRun(cycles, stages, sim_config) as run:
         summary = run.run()
-        return run.compute_ns[START_CYCLE : START_CYCLE + cycles].copy(), summary.final_state
+        window = (START_CYCLE, START_CYCLE + cycles)
+        return (run.compute_ns[window[0] : window[1]].copy(), summary.final_state,
+                run.stages.split_us(*window))
 
 
 class AllocationRun(LockstepRun):
@@ -238,9 +248,9 @@ def bench_cycle(
     """Every figure of the benchmark (see the module docstring), keys with their unit."""
     say = progress or (lambda text: None)
     say(f"compute: {cycles} standing cycles with the standing stages")
-    full, final = measure_compute(cycles, stages, RobotSimConfig())
+    full, final, split = measure_compute(cycles, stages, RobotSimConfig())
     say(f"baseline: {cycles} cycles with an idle estimator and a joint PD (robot held)")
-    base, _ = measure_compute(cycles, idle_stages, RobotSimConfig(hold_base="always"))
+    base, _, _ = measure_compute(cycles, idle_stages, RobotSimConfig(hold_base="always"))
     say(f"allocation: {allocation_cycles} and {10 * allocation_cycles} cycles under tracemalloc")
     allocation = measure_allocation(allocation_cycles, stages)
     median, p99, peak = _us(full)
@@ -256,6 +266,7 @@ def bench_cycle(
         "goal_median_us": GOAL_MEDIAN_US,
         "meets_goal": median <= GOAL_MEDIAN_US,
         "final_state": final,
+        "stages": split,
     }
     figures.update(allocation)
     scaling = int(allocation["firmware_blocks_growth_10n_cycles"]) - int(  # type: ignore[call-overload]
@@ -278,6 +289,7 @@ def format_report(f: dict[str, object]) -> str:
             f"whole 200 Hz cycle in lockstep, standing, {f['cycles']} cycles (I/O excluded):",
             f"  compute median {f['compute_median_us']:.0f} us, p99 {f['compute_p99_us']:.0f} us, "
             f"max {f['compute_max_us']:.0f} us ({verdict} the {f['goal_median_us']:.0f} us goal)",
+            format_split(f["stages"]),  # type: ignore[arg-type]
             f"  baseline (no estimation, joint PD only): median {f['baseline_median_us']:.0f} us, "
             f"p99 {f['baseline_p99_us']:.0f} us; ratio {f['ratio_to_baseline']:.2f}x",
             f"  firmware blocks growth: {f['firmware_blocks_growth_n_cycles']} over {n} cycles, "
