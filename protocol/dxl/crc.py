@@ -6,25 +6,26 @@ byte first. Because there is no final XOR or reflection, the CRC register after 
 the CRC of those bytes, so ``crc16(b, crc=crc16(a)) == crc16(a + b)``: the running CRCs of a
 Fast Sync Read reply are continuations.
 
-Speed matters (about 560 bytes per 200 Hz cycle): besides the classic 256-entry byte table, a
-65 536-entry table advances the register by two bytes per lookup, iterating over a native
-``uint16`` view of the data. The register is kept byte-swapped on little-endian machines so that
-each step is one XOR and one index. Building the big table costs a few ms at import (it is the
-XOR of two 256-entry tables, since the CRC is linear) and about 2.5 MB of memory. For
-``bytes`` and ``bytearray`` the words come from one ``struct`` unpack (an unpacker per length,
-made once) rather than a memoryview, its slice and its cast on every call.
+Computed by ``fastcrc`` (Rust, ``fastcrc.crc16.umts``: the catalogue's name of these same
+parameters): about 0.2 us for a 20-byte status packet against 2-3 us for a two-byte table loop
+in Python, and every cycle checks or makes some 40 packets on each side of the bus. The
+byte-wise table (:data:`BYTE_TABLE`, :func:`crc16_bytewise`, the SDK's algorithm) stays as the
+pure-Python reference the tests hold it against.
 """
 
 from __future__ import annotations
 
-import struct
-import sys
-from collections.abc import Callable, Iterable
+import fastcrc
 
 from protocol.dxl.constants import BytesLike
 from protocol.dxl.errors import DxlArgumentError
 
 POLYNOMIAL = 0x8005
+_UMTS = fastcrc.crc16.umts  # poly 0x8005, init 0, no reflection, no XOR out: CRC-16/BUYPASS
+
+crc16_continued = _UMTS
+"""``crc16_continued(data, crc)``: the CRC-16 of the whole bytes-like ``data`` from register
+``crc``, with none of :func:`crc16`'s range checks (for hot paths that sliced ``data`` already)."""
 
 
 def _byte_table() -> tuple[int, ...]:
@@ -42,35 +43,6 @@ def _byte_table() -> tuple[int, ...]:
 BYTE_TABLE: tuple[int, ...] = _byte_table()
 
 
-def _step(reg: int, byte: int) -> int:
-    """Advance the register by one byte (MSB-first table step)."""
-    return ((reg << 8) & 0xFF00) ^ BYTE_TABLE[(reg >> 8) ^ byte]
-
-
-def _swap(word: int) -> int:
-    """Swap the two bytes of a 16-bit value."""
-    return ((word >> 8) | (word << 8)) & 0xFFFF
-
-
-_LITTLE_ENDIAN = sys.byteorder == "little"
-
-
-def _word_entry(index: int) -> int:
-    """Entry of the two-byte table, in the register representation used by :func:`crc16`."""
-    if _LITTLE_ENDIAN:
-        return _swap(_step(_step(_swap(index), 0), 0))
-    return _step(_step(index, 0), 0)
-
-
-def _word_table() -> tuple[int, ...]:
-    low = [_word_entry(i) for i in range(256)]
-    high = [_word_entry(i << 8) for i in range(256)]
-    return tuple([h ^ lo for h in high for lo in low])
-
-
-WORD_TABLE: tuple[int, ...] = _word_table()
-
-
 def crc16(data: BytesLike, start: int = 0, end: int | None = None, crc: int = 0) -> int:
     """CRC-16 of ``data[start:end]``, continuing from the register value ``crc``.
 
@@ -80,90 +52,39 @@ def crc16(data: BytesLike, start: int = 0, end: int | None = None, crc: int = 0)
     data raises :class:`~protocol.dxl.errors.DxlArgumentError` naming it.
     """
     if type(data) is bytearray or type(data) is bytes:
-        stop = len(data) if end is None else end
-        if start >= 0 and stop <= len(data):
-            # One struct unpack of the words instead of a memoryview, its slice and its cast.
-            count = stop - start
-            if count <= 0:
-                return crc
-            last = data[stop - 1] if count & 1 else -1
-            return _advance(_words(count >> 1)(data, start), crc, last)
-        view = memoryview(data)
+        size = len(data)
+        view: BytesLike = data
     else:
         view = memoryview(data)
         if view.format != "B" or view.ndim != 1:
             view = view.cast("B")
-    if end is None:
-        end = len(view)
-    count = end - start
-    if count > 0 and (start < 0 or end > len(view)):
-        raise DxlArgumentError(
-            f"CRC range [{start}:{end}] reaches outside the {len(view)} bytes of data"
-        )
-    if count <= 0:
+        size = len(view)
+    stop = size if end is None else end
+    if stop <= start:
         return crc
-    middle = start + (count & ~1)
-    return _advance(view[start:middle].cast("H"), crc, view[end - 1] if count & 1 else -1)
-
-
-def _advance(words: Iterable[int], crc: int, last: int) -> int:
-    """The register after the native-order ``uint16`` ``words`` (two bytes per lookup) and,
-    if ``last >= 0``, that one odd byte."""
-    table = WORD_TABLE
-    if _LITTLE_ENDIAN:
-        reg = ((crc >> 8) | (crc << 8)) & 0xFFFF
-        for word in words:
-            reg = table[reg ^ word]
-        crc = ((reg >> 8) | (reg << 8)) & 0xFFFF
-    else:
-        for word in words:
-            crc = table[crc ^ word]
-    if last >= 0:
-        crc = ((crc << 8) & 0xFF00) ^ BYTE_TABLE[(crc >> 8) ^ last]
-    return crc
-
-
-def _words(count: int) -> Callable[[BytesLike, int], tuple[int, ...]]:
-    """``unpack_from`` of ``count`` native-order ``uint16`` (what ``cast("H")`` iterates)."""
-    unpack = _WORD_UNPACKERS.get(count)
-    if unpack is None:
-        unpack = _WORD_UNPACKERS[count] = struct.Struct(f"={count}H").unpack_from
-    return unpack
-
-
-#: One unpacker per word count met (packets have a handful of fixed sizes).
-_WORD_UNPACKERS: dict[int, Callable[[BytesLike, int], tuple[int, ...]]] = {}
+    if start < 0 or stop > size:
+        raise DxlArgumentError(
+            f"CRC range [{start}:{end}] reaches outside the {size} bytes of data"
+        )
+    if start or stop != size:
+        view = memoryview(view)[start:stop]
+    return _UMTS(view, crc)
 
 
 class PrefixedCrc:
     """:func:`crc16` of ``data[0:length]`` for data that always start with ``prefix``: the
-    register the prefix's whole words leave is computed once, the rest is crc16's own loop
-    (the same words, the same steps) from there, without crc16's checks and look-ups per call.
-    Little-endian machines (the word table's order); elsewhere it calls :func:`crc16`.
-    """
+    prefix's CRC is computed once and continued over the rest, without crc16's checks."""
 
     def __init__(self, prefix: BytesLike, length: int) -> None:
         if not 0 < len(prefix) <= length:
             raise DxlArgumentError(f"CRC prefix of {len(prefix)} bytes for {length} bytes")
-        self.start = len(prefix) & ~1  # crc16 pairs the bytes from the data's first
+        self.start = len(prefix)
         self.length = length
-        crc = crc16(prefix, 0, self.start)
-        self._register = ((crc >> 8) | (crc << 8)) & 0xFFFF  # as _advance keeps it (LE)
-        self._words = struct.Struct(f"={(length - self.start) // 2}H").unpack_from
-        self._last = length - 1 if (length - self.start) & 1 else -1  # an odd last byte
+        self.register = crc16(prefix)
 
     def __call__(self, data: bytes | bytearray) -> int:
         """The CRC of ``data[0:length]`` (``data`` must start with the prefix)."""
-        if not _LITTLE_ENDIAN:
-            return crc16(data, 0, self.length)
-        table, reg = WORD_TABLE, self._register
-        for word in self._words(data, self.start):
-            reg = table[reg ^ word]
-        if self._last < 0:
-            return ((reg >> 8) | (reg << 8)) & 0xFFFF
-        # The odd byte's step on the byte-swapped register: the unswapped CRC's high byte is
-        # the register's low byte.
-        return (reg & 0xFF00) ^ BYTE_TABLE[(reg & 0xFF) ^ data[self._last]]
+        return _UMTS(memoryview(data)[self.start : self.length], self.register)
 
 
 def crc16_bytewise(data: BytesLike, crc: int = 0) -> int:

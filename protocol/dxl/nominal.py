@@ -5,26 +5,23 @@ each with its expected header, ID, LEN and INST and an ERR byte without an error
 exactly that case :class:`NominalReplies` checks and decodes them with a few calls instead of a
 search for each header and a call per field: one count of ``FF FF FD`` (the headers' only:
 nothing stuffed), ``bytes.startswith`` of each reply's 8-byte prefix (``FF FF FD 00``, ID,
-LEN, INST 0x55: the same for every cycle), one ``struct`` unpack of the ERR and data bytes as
-CRC words, the CRC continued from the register the constant prefix leaves (computed once per
-motor), and one ``struct`` unpack of every field of every reply.
+LEN, INST 0x55: the same for every cycle), the CRC of each reply's ERR and data bytes
+continued from the CRC of its constant prefix (computed once per motor), and one ``struct``
+unpack of every field of every reply.
 :meth:`NominalReplies.decode` either finds every reply nominal and writes every motor's values,
 ERR byte and status (what :class:`~protocol.dxl.hotpath_read.SyncReadDecoder`'s general pass
 writes for such bytes, bit for bit), or writes nothing and returns False: the general pass then
-judges the bytes, as it always did. Little-endian machines only (the CRC words are native
-``uint16``, the CRC's word table is kept in that order); elsewhere :func:`nominal_replies`
-returns None. Nothing that outlives a call is allocated.
+judges the bytes, as it always did. Nothing that outlives a call is allocated.
 """
 
 from __future__ import annotations
 
 import struct
-import sys
 from collections.abc import Sequence
 from typing import NamedTuple
 
 from protocol.dxl.constants import PACKET_START, STATUS_INSTRUCTION, STUFF_TRIGGER
-from protocol.dxl.crc import BYTE_TABLE, WORD_TABLE, crc16
+from protocol.dxl.crc import crc16, crc16_continued
 
 #: Bytes of a status packet around its data: header 4, ID, LEN 2, INST, ERR, CRC 2.
 _OVERHEAD = 11
@@ -61,11 +58,10 @@ def nominal_replies(
     statuses: tuple[int, int],
 ) -> NominalReplies | None:
     """The fast path for ordinary replies of ``length``-byte blocks (``statuses``: the codes
-    of OK and ALERT), or None where it does not apply (a big-endian machine, overlapping
-    fields)."""
+    of OK and ALERT), or None where it does not apply (overlapping fields)."""
     by_offset = sorted((_Field(f[1], f[2], bool(f[3])), k) for k, f in enumerate(fields))
     block = _block_format(length, [f for f, _ in by_offset])
-    if sys.byteorder != "little" or block is None:
+    if block is None:
         return None
     return NominalReplies(ids, length, block, tuple(k for _, k in by_offset), statuses)
 
@@ -97,17 +93,10 @@ class NominalReplies:
             PACKET_START + bytes((dxl_id,)) + status_length + bytes((STATUS_INSTRUCTION,))
             for dxl_id in self.ids
         )
-        # The CRC covers header to data (9 + length bytes); its words are crc16's (paired
-        # from the header's first byte), the first four (the prefix) the same for every reply
-        # of a motor: the register they leave is computed once, byte-swapped as crc16's word
-        # loop keeps it on a little-endian machine. An odd last byte takes one byte step.
-        self._registers = tuple(
-            ((crc >> 8) | (crc << 8)) & 0xFFFF for crc in (crc16(p) for p in self._prefixes)
-        )
-        body = 1 + length  # ERR and data: the CRC's bytes after the prefix
-        self._odd_at = _PREFIX + body - 1 if body & 1 else -1
-        self._crc_at = _PREFIX + body
-        self._words = struct.Struct(f"<{body // 2}H").unpack_from
+        # The CRC covers header to data (9 + length bytes); the first eight (the prefix) are the
+        # same for every reply of a motor: their CRC is computed once and continued.
+        self._registers = tuple(crc16(p) for p in self._prefixes)
+        self._crc_at = _PREFIX + 1 + length
         self._values = struct.Struct("<" + f"9x{block}2x" * n).unpack_from
         self._order = order
         self._field_count = len(order)
@@ -133,24 +122,15 @@ class NominalReplies:
         # answer is the same then).
         if buf.count(STUFF_TRIGGER, 0, self.size) != self._headers:
             return False
-        words, table, step = self._words, WORD_TABLE, self.reply_size
-        odd_at, crc_at = self._odd_at, self._crc_at
+        step, crc_at = self.reply_size, self._crc_at
+        view = memoryview(buf)
         alerts = 0
         p = 0
-        for prefix, reg in zip(self._prefixes, self._registers, strict=True):
+        for prefix, register in zip(self._prefixes, self._registers, strict=True):
             if not buf.startswith(prefix, p):
                 return False
-            for word in words(buf, p + _PREFIX):  # crc16's loop, from the prefix's register
-                reg = table[reg ^ word]
-            if odd_at < 0:
-                # The register holds the CRC byte-swapped: its high byte is the CRC's low
-                # byte, which comes first on the wire.
-                if reg != buf[p + crc_at] << 8 | buf[p + crc_at + 1]:
-                    return False
-            # The odd byte's step on the swapped register gives the CRC itself.
-            elif (reg & 0xFF00) ^ BYTE_TABLE[(reg & 0xFF) ^ buf[p + odd_at]] != (
-                buf[p + crc_at] | buf[p + crc_at + 1] << 8
-            ):
+            crc = crc16_continued(view[p + _PREFIX : p + crc_at], register)
+            if crc != buf[p + crc_at] | buf[p + crc_at + 1] << 8:
                 return False
             err = buf[p + _PREFIX]
             if err & ~_ALERT_BIT:  # an error number: a DEVICE status, the general pass's

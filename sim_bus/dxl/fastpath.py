@@ -15,15 +15,9 @@ as before:
 * :func:`decode_command` — ``decode_instruction`` with a shortcut for a well-formed Sync Write.
 * :func:`status_bytes` — ``build_status`` for a reply that needs no stuffing, from a cached
   header and its CRC register.
-* :func:`crc16_of` — ``protocol.dxl.crc16`` for short byte strings: the same two-byte table,
-  the words unpacked by one cached ``struct`` instead of a memoryview cast.
 """
 
 from __future__ import annotations
-
-import struct
-import sys
-from collections.abc import Callable
 
 from protocol.dxl import (
     BROADCAST_ID,
@@ -36,7 +30,7 @@ from protocol.dxl import (
     decode_instruction,
 )
 from protocol.dxl.constants import MAX_LENGTH, PACKET_START, STUFF_TRIGGER
-from protocol.dxl.crc import BYTE_TABLE, WORD_TABLE
+from protocol.dxl.crc import crc16_continued
 
 _SYNC_WRITE = 0x83
 _STATUS = 0x55
@@ -45,27 +39,6 @@ KNOWN_PACKETS = 64
 _HEADER_CACHE = 512
 
 Known = tuple[Packet, object]
-_LITTLE_ENDIAN = sys.byteorder == "little"  # WORD_TABLE is laid out for native words
-_word_readers: dict[int, Callable[[bytes, int], tuple[int, ...]]] = {}
-
-
-def crc16_of(data: bytes, start: int = 0, end: int | None = None, crc: int = 0) -> int:
-    """``crc16(data, start, end, crc)`` (see the module docstring)."""
-    stop = len(data) if end is None else end
-    count = stop - start
-    if not _LITTLE_ENDIAN or count <= 0:
-        return crc16(data, start, stop, crc)
-    words = _word_readers.get(count >> 1)
-    if words is None:
-        words = _word_readers.setdefault(count >> 1, struct.Struct(f"<{count >> 1}H").unpack_from)
-    table = WORD_TABLE
-    reg = ((crc >> 8) | (crc << 8)) & 0xFFFF  # byte-swapped, as crc16 keeps it
-    for word in words(data, start):
-        reg = table[reg ^ word]
-    crc = ((reg >> 8) | (reg << 8)) & 0xFFFF
-    if count & 1:
-        crc = ((crc << 8) & 0xFF00) ^ BYTE_TABLE[(crc >> 8) ^ data[stop - 1]]
-    return crc
 
 
 def _split(data: bytes, max_length: int, known: dict[bytes, Known]) -> list[Packet] | None:
@@ -91,7 +64,7 @@ def _split(data: bytes, max_length: int, known: dict[bytes, Known]) -> list[Pack
             or end > size
             or data[pos + 7] == _STATUS
             or data.find(STUFF_TRIGGER, pos + 7, end - 2) >= 0
-            or crc16_of(data, pos, end - 2) != data[end - 2] | data[end - 1] << 8
+            or crc16(data, pos, end - 2) != data[end - 2] | data[end - 1] << 8
         ):
             return None
         out.append(Packet(dxl_id, data[pos + 7], None, data[pos + 8 : end - 2], raw))
@@ -164,5 +137,5 @@ def status_bytes(dxl_id: int, error: int, data: bytes) -> bytes:
             _headers.clear()
         cached = _headers[key] = (head, crc16(head))
     head, register = cached
-    crc = crc16_of(body, crc=register)
+    crc = crc16_continued(body, register)
     return head + body + bytes((crc & 0xFF, crc >> 8))

@@ -1,4 +1,4 @@
-"""CRC-16: check value, the two-byte table against the bit-wise definition and the SDK."""
+"""CRC-16: check value, the fastcrc-backed crc16 against the bit-wise definition and the SDK."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ from dynamixel_sdk import Protocol2PacketHandler
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from protocol.dxl.crc import BYTE_TABLE, PrefixedCrc, crc16, crc16_bytewise
+from protocol.dxl.crc import BYTE_TABLE, PrefixedCrc, crc16, crc16_bytewise, crc16_continued
 from protocol.dxl.errors import DxlArgumentError
 
 
@@ -69,9 +69,9 @@ def test_continuation(a: bytes, b: bytes) -> None:
 @settings(derandomize=True, deadline=None)
 @given(st.binary(max_size=64), st.integers(0, 70), st.integers(0, 70), st.integers(0, 0xFFFF))
 def test_bytes_and_views_give_the_same_crc(data: bytes, start: int, end: int, crc: int) -> None:
-    """bytes and bytearray take the struct-unpack path, other buffers the memoryview one:
-    every range inside the data (or empty) gives the byte-wise CRC, every range reaching past
-    its end the same clear error."""
+    """bytes and bytearray are passed as they are, other buffers as byte memoryviews: every
+    range inside the data (or empty) gives the byte-wise CRC, every range reaching past its end
+    the same clear error."""
     buffers = (data, bytearray(data), memoryview(data), np.frombuffer(data, dtype=np.uint8))
     if end > start and end > len(data):
         for buffer in buffers:
@@ -102,3 +102,21 @@ def test_prefixed_crc_arguments() -> None:
         PrefixedCrc(b"", 4)
     with pytest.raises(DxlArgumentError, match="prefix"):
         PrefixedCrc(b"abcde", 4)
+
+
+@settings(max_examples=200, deadline=None, derandomize=True)
+@given(st.binary(max_size=120), st.integers(0, 0xFFFF))
+def test_crc16_continued_is_crc16_from_a_register(data: bytes, crc: int) -> None:
+    expected = crc_bitwise(data, crc)
+    assert crc16_continued(data, crc) == expected
+    assert crc16_continued(memoryview(bytearray(data)), crc) == expected
+
+
+def test_known_packets_from_the_reference() -> None:
+    # dynamixel.md: Goal Position -131073 to ID 1, as the SDK sends it (CRC 19 05) and stuffed
+    # as the spec says (CRC 23 37).
+    sdk = bytes.fromhex("FF FF FD 00 01 09 00 03 54 02 FF FF FD FF 19 05")
+    spec = bytes.fromhex("FF FF FD 00 01 0A 00 03 54 02 FF FF FD FD FF 23 37")
+    for packet in (sdk, spec):
+        assert crc16(packet, 0, len(packet) - 2) == packet[-2] | packet[-1] << 8
+        assert crc16_bytewise(packet[:-2]) == packet[-2] | packet[-1] << 8

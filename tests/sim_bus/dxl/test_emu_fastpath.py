@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 from protocol import dxl
 from sim_bus.dxl import Device, DeviceConfig, build_chains, parse_motors
-from sim_bus.dxl.fastpath import ChainParser, crc16_of, decode_command, status_bytes
+from sim_bus.dxl.fastpath import ChainParser, decode_command, status_bytes
 from sim_bus.dxl.memory import ControlMemory
 
 PARAMETERS = ("mode", "torque_on", "i_limit", "goal_i", "i_cap", "v_limit", "goal_w", "prof_v")
@@ -176,14 +176,6 @@ def test_listeners_follow_id_baud_and_plugging_changes() -> None:
     assert sorted(chain.listeners()) == [1, 9]
     chain.baud_bps = 57_600
     assert sorted(chain.listeners()) == [3]
-
-
-@settings(max_examples=300, derandomize=True, deadline=None)
-@given(st.binary(max_size=40), st.integers(0, 40), st.integers(0, 40), st.integers(0, 0xFFFF))
-def test_crc16_of_matches_crc16(data: bytes, start: int, end: int, crc: int) -> None:
-    start, end = min(start, len(data)), min(end, len(data))
-    assert crc16_of(data, start, end, crc) == dxl.crc16(data, start, end, crc)
-    assert crc16_of(data, crc=crc) == dxl.crc16(data, crc=crc)
 
 
 @pytest.mark.parametrize("model", ["H54-200-S500-R", "PH54-200-S500-R"])
