@@ -103,6 +103,7 @@ class ChainMaster:
         self._rx = bytearray(self.reply_size + self._max_stuffing)
         self._rx_view = memoryview(self._rx)
         self._first_read = self._rx_view[: self.reply_size]
+        self.decoder.bind(self._rx)  # the nominal decode's CRC ranges of _rx, made once
         goal = layout.goal_item
         enable = layout.motors[0].model.item("torque_enable")
         self._goal_encoder = SyncWriteEncoder(goal.address, goal.size, ids, signed=goal.signed)

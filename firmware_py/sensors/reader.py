@@ -42,10 +42,14 @@ from protocol.can import (
     FrameKind,
     FrameLayout,
     Sensor,
-    checker_for,
     values_writer_for,
 )
-from protocol.can.fast_check import Checker, ValuesWriter, fast_vector_reader
+from protocol.can.fast_check import (
+    Checker,
+    ValuesWriter,
+    fast_quaternion_check,
+    fast_vector_reader,
+)
 
 
 class ImuTarget(Protocol):
@@ -78,10 +82,11 @@ class RobotTarget(Protocol):
 
 
 def _check_and_write(layout: FrameLayout) -> tuple[Checker, ValuesWriter]:
-    """The frame check and values writer of ``layout``: fused for 3-vector frames
-    (:mod:`protocol.can.fast_check`, the same results), the generic ones otherwise."""
+    """The frame check and values writer of ``layout``: fused for 3-vector frames, the fast
+    check and the generic writer for orientation frames (:mod:`protocol.can.fast_check`, the
+    same results)."""
     if layout.kind is FrameKind.QUATERNION:
-        return checker_for(layout), values_writer_for(layout)
+        return fast_quaternion_check(layout), values_writer_for(layout)
     return fast_vector_reader(layout)
 
 

@@ -160,6 +160,13 @@ class SyncReadDecoder:
         """The preallocated array of one field (raw register units), indexed like ``ids``."""
         return self.values[name]
 
+    def bind(self, buffer: bytearray) -> None:
+        """Prepare the decodes of ``buffer`` (the caller's receive buffer, every cycle): the
+        nominal path then makes no views of it per call. ``buffer`` (at least one nominal
+        reply set long) can no longer be resized; any other buffer still decodes."""
+        if self._nominal is not None:
+            self._nominal.bind(buffer)
+
     def decode(self, data: bytes | bytearray, nbytes: int = -1) -> int:
         """Decode ``data[:nbytes]`` (all of it if ``nbytes < 0``); return the fresh motor count."""
         end = len(data) if nbytes < 0 else min(nbytes, len(data))

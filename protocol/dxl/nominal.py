@@ -4,10 +4,11 @@ Every cycle a chain's replies normally arrive complete, in list order, back to b
 each with its expected header, ID, LEN and INST and an ERR byte without an error number. For
 exactly that case :class:`NominalReplies` checks and decodes them with a few calls instead of a
 search for each header and a call per field: one count of ``FF FF FD`` (the headers' only:
-nothing stuffed), ``bytes.startswith`` of each reply's 8-byte prefix (``FF FF FD 00``, ID,
-LEN, INST 0x55: the same for every cycle), the CRC of each reply's ERR and data bytes
-continued from the CRC of its constant prefix (computed once per motor), and one ``struct``
-unpack of every field of every reply.
+nothing stuffed), one ``struct`` unpack of every reply (its 8-byte prefix ``FF FF FD 00``, ID,
+LEN, INST 0x55 as one little-endian word, compared with the constant one of its motor; ERR;
+every field; the received CRC), and the CRC of each reply's ERR and data bytes continued from
+the CRC of its constant prefix (computed once per motor; over views of the receive buffer made
+once by :meth:`NominalReplies.bind`, so that a chain's every-cycle decode slices nothing).
 :meth:`NominalReplies.decode` either finds every reply nominal and writes every motor's values,
 ERR byte and status (what :class:`~protocol.dxl.hotpath_read.SyncReadDecoder`'s general pass
 writes for such bytes, bit for bit), or writes nothing and returns False: the general pass then
@@ -97,11 +98,34 @@ class NominalReplies:
         # same for every reply of a motor: their CRC is computed once and continued.
         self._registers = tuple(crc16(p) for p in self._prefixes)
         self._crc_at = _PREFIX + 1 + length
-        self._values = struct.Struct("<" + f"9x{block}2x" * n).unpack_from
-        self._order = order
-        self._field_count = len(order)
+        # One unpack of every reply: its prefix as one little-endian word (compared with the
+        # expected prefix's: one int comparison instead of a startswith), ERR, the block's
+        # fields and the received CRC.
+        self._values = struct.Struct("<" + f"QB{block}H" * n).unpack_from
+        self._words = tuple(int.from_bytes(p, "little") for p in self._prefixes)
+        per_reply = len(order) + 3
+        self._at = tuple(i * per_reply for i in range(n))  # each reply's prefix word
+        self._crc_offset = per_reply - 1  # from a reply's prefix word to its received CRC
+        self._ranges = tuple((i * self.reply_size + _PREFIX, i * self.reply_size + self._crc_at)
+                             for i in range(n))  # fmt: skip
+        # (field index, motor, index of the value in the unpacked tuple), every store.
+        self._stores = tuple(
+            (field, i, self._at[i] + 2 + j) for j, field in enumerate(order) for i in range(n)
+        )
         self._zeros = bytes(n)
         self._headers = n
+        self._bound: bytearray | None = None
+        self._crc_views: tuple[memoryview, ...] = ()
+
+    def bind(self, buffer: bytearray) -> None:
+        """Make the CRC ranges of every reply in ``buffer`` once: decodes of this buffer then
+        slice nothing (a chain decodes into the same receive buffer every cycle). ``buffer``
+        can no longer be resized (views of it are held)."""
+        if len(buffer) < self.size:
+            raise ValueError(f"buffer of {len(buffer)} bytes for replies of {self.size}")
+        view = memoryview(buffer)
+        self._crc_views = tuple(view[start:stop] for start, stop in self._ranges)
+        self._bound = buffer
 
     def decode(
         self,
@@ -122,36 +146,36 @@ class NominalReplies:
         # answer is the same then).
         if buf.count(STUFF_TRIGGER, 0, self.size) != self._headers:
             return False
-        step, crc_at = self.reply_size, self._crc_at
-        view = memoryview(buf)
-        alerts = 0
-        p = 0
-        for prefix, register in zip(self._prefixes, self._registers, strict=True):
-            if not buf.startswith(prefix, p):
-                return False
-            crc = crc16_continued(view[p + _PREFIX : p + crc_at], register)
-            if crc != buf[p + crc_at] | buf[p + crc_at + 1] << 8:
-                return False
-            err = buf[p + _PREFIX]
-            if err & ~_ALERT_BIT:  # an error number: a DEVICE status, the general pass's
-                return False
-            if err:
-                alerts += 1
-            p += step
         values = self._values(buf, 0)
-        count, motors = self._field_count, range(len(self.ids))
+        if buf is self._bound:
+            views: tuple[memoryview, ...] = self._crc_views
+        else:  # any other buffer: its CRC ranges made here (allocates; not the chains' path)
+            view = memoryview(buf)
+            views = tuple(view[start:stop] for start, stop in self._ranges)
+        crc_offset = self._crc_offset
+        alerts = 0
+        for word, register, crc_view, at in zip(
+            self._words, self._registers, views, self._at, strict=True
+        ):
+            if values[at] != word:  # header, reserved byte, ID, LEN, INST
+                return False
+            if crc16_continued(crc_view, register) != values[at + crc_offset]:
+                return False
+            err = values[at + 1]
+            if err:
+                if err & ~_ALERT_BIT:  # an error number: a DEVICE status, the general pass's
+                    return False
+                alerts += 1
         # Element stores by index: no slices of the values (a small tuple made per cycle can
         # be recycled by the interpreter into objects that live on, which the allocation
         # check then counts as the firmware's).
-        for j, field in enumerate(self._order):
-            out = outs[field]
-            for i in motors:
-                out[i] = values[j + i * count]
+        for field, i, index in self._stores:
+            outs[field][i] = values[index]
         self.alerts = alerts
         if alerts or self._ok:
             ok, alert = self._ok, self._alert
-            for i in range(len(self.ids)):
-                err = buf[i * step + _PREFIX]
+            for i, at in enumerate(self._at):
+                err = values[at + 1]
                 error[i] = err
                 status[i] = alert if err else ok
         else:  # no alert: every ERR 0, every status OK (0)

@@ -151,3 +151,33 @@ def test_given_arrays_are_checked() -> None:
         SyncReadDecoder((1, 2), 12, PRO_R, error_out=np.zeros((2, 2), np.uint8)[:, 0])
     with pytest.raises(DxlArgumentError, match="not in the block"):
         SyncReadDecoder((1, 2), 12, PRO_R, out={"speed": np.zeros(2, np.int64)})
+
+
+@pytest.mark.parametrize(("fields", "length"), LAYOUTS)
+def test_decodes_of_a_bound_buffer_are_the_general_pass(
+    fields: tuple[Field, ...], length: int
+) -> None:
+    """A chain's receive buffer, bound once (CRC views made once) and refilled every decode
+    with longer or shorter bytes, decodes as the general pass does the same bytes."""
+    rng = np.random.default_rng(100 + length)
+    fast_paths = 0
+    for _ in range(300):
+        n = int(rng.integers(1, 9))
+        ids = tuple(int(i) for i in rng.choice(np.arange(1, 253), n, replace=False))
+        fast, general = SyncReadDecoder(ids, length, fields), _general(ids, length, fields)
+        buffer = bytearray(n * (length + 11) * 2 + 16)
+        fast.bind(buffer)
+        for _ in range(6):
+            data = _replies(rng, ids, length)[: len(buffer)]
+            buffer[: len(data)] = data  # same size: the buffer is never resized
+            got = len(data)
+            assert fast.decode(buffer, got) == general.decode(bytes(buffer), got)
+            assert _state(fast) == _state(general)
+            fast_paths += fast.status.max(initial=0) in (OK, ALERT) and got > 0
+    assert fast_paths > 100
+
+
+def test_a_bound_buffer_must_hold_the_replies() -> None:
+    decoder = SyncReadDecoder((1, 2), 12, PRO_R)
+    with pytest.raises(ValueError, match="buffer"):
+        decoder.bind(bytearray(10))
