@@ -129,9 +129,14 @@ class AttitudeFilter:
         if acceleration_in_world_m_s2 is not None:
             ax, ay, _ = acceleration_in_world_m_s2.tolist()  # no slice to make
             horizontal = math.hypot(ax, ay)
-            weight = max(0.0, 1.0 - horizontal / c.horizontal_accel_gate_m_s2)
+            weight = 1.0 - horizontal / c.horizontal_accel_gate_m_s2
+            # max(0.0, x) and min(limit, x) below as the builtins' comparisons (the first
+            # argument kept unless the second is greater, or smaller): their values, without
+            # a call each (eight a cycle)
+            weight = weight if weight > 0.0 else 0.0
         ex, ey, ez, norm = tilt_error(q, specific_force_m_s2)
-        weight *= max(0.0, 1.0 - abs(norm - self.gravity_m_s2) / c.accel_gate_m_s2)
+        fade = 1.0 - abs(norm - self.gravity_m_s2) / c.accel_gate_m_s2
+        weight *= fade if fade > 0.0 else 0.0
         startup = not self._startup_done
         kp = (c.startup_tilt_gain_per_s if startup else c.tilt_gain_per_s) * weight
         gx, gy, gz = gyro_rad_s.tolist()
@@ -139,10 +144,13 @@ class AttitudeFilter:
             ki_dt = c.bias_gain_per_s2 * weight * dt_s
             b = self.gyro_bias_rad_s
             limit = c.max_bias_rad_s
+            low = -limit
             bx, by, bz = b.tolist()
-            bx = min(limit, max(-limit, bx - ki_dt * ex))
-            by = min(limit, max(-limit, by - ki_dt * ey))
-            bz = min(limit, max(-limit, bz - ki_dt * ez))
+            bx, by, bz = bx - ki_dt * ex, by - ki_dt * ey, bz - ki_dt * ez
+            bx, by, bz = (bx if bx > low else low, by if by > low else low,
+                          bz if bz > low else low)  # fmt: skip
+            bx, by, bz = (bx if bx < limit else limit, by if by < limit else limit,
+                          bz if bz < limit else limit)  # fmt: skip
             bias = self._bias_out
             bias[0], bias[1], bias[2] = bx, by, bz
         else:

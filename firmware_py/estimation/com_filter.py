@@ -7,6 +7,8 @@ the kinematic CoM, the IMU acceleration carried to the CoM, optionally the LIP a
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from firmware_py.estimation.config import ComFilterConfig
@@ -14,7 +16,7 @@ from firmware_py.estimation.kalman import (
     ACCELERATION,
     POSITION,
     ComKalmanFilter,
-    correct_rows,
+    clip3,
 )
 
 
@@ -68,6 +70,9 @@ The acceleration measurements' innovations are clipped at ``acceleration_gate_si
         self._outputs = tuple(
             memoryview(a) for a in (self.position_m, self.velocity_m_s, self.acceleration_m_s2)
         )
+        # The filters' states as flat memoryviews (the steady path's element writes).
+        self._horizontal_state_out = self.horizontal._state_bytes
+        self._vertical_state_out = self.vertical._state_bytes
         self._previous_rate_m_s = np.zeros(3)
         self._previous_out = memoryview(self._previous_rate_m_s)
         self._carried_m_s2 = np.zeros(3)
@@ -167,30 +172,54 @@ The acceleration measurements' innovations are clipped at ``acceleration_gate_si
     def _steady_update(self, cx: float, cy: float, cz: float, rx: float, ry: float, rz: float,
                        imu_acceleration_in_world_m_s2: np.ndarray, dt_s: float) -> None:
         """:meth:`update` at the covariances' fixed point (shared covariance, no LIP
-        measurement): the kept gains, and both filters' states as Python-float rows from
-        the prediction to the outputs (the same operations as the general path, which
-        converts the state to floats and back once per measurement). ``(cx, cy, cz)`` the
-        kinematic CoM [m], ``(rx, ry, rz)`` the rate of CoM - IMU [m/s]."""
+        measurement): the kept gains, and both filters' states as Python floats from the
+        prediction to the outputs (the same operations as the general path, which converts
+        the state to floats and back once per measurement). ``(cx, cy, cz)`` the kinematic
+        CoM [m], ``(rx, ry, rz)`` the rate of CoM - IMU [m/s].
+
+        The three columns (x, y of the horizontal filter, z of the vertical one) are corrected
+        as named floats: :func:`~firmware_py.estimation.kalman.correct_rows`'s operations in
+        its order (each column's innovation read before its rows change), without its call,
+        its loop and the write-back's loop (four corrections, two write-backs a cycle)."""
         h, v = self.horizontal, self.vertical
-        horizontal, vertical = h.predicted_rows(dt_s), v.predicted_rows(dt_s)
+        # predict's BLAS calls (kept in numpy: a hand-written F x is not bit for bit BLAS's)
+        (p0, p1), (v0, v1), (a0, a1) = h.predicted_rows(dt_s)
+        (p2,), (v2,), (a2,) = v.predicted_rows(dt_s)
         px, py, pz = self._previous_rate_m_s.tolist()
         ax, ay, az = (rx - px) / dt_s, (ry - py) / dt_s, (rz - pz) / dt_s
         previous = self._previous_out
         previous[0], previous[1], previous[2] = rx, ry, rz
-        (gain, bound), (acceleration_gain, acceleration_bound) = self._steady_gains
-        correct_rows(horizontal, POSITION, (cx, cy), gain, bound)
-        correct_rows(vertical, POSITION, (cz,), gain, bound)
+        ((gp, gv, ga), bound), acceleration = self._steady_gains
+        # The kinematic CoM observes the position row. (Each correction is written out, not a
+        # call: a function call per correction costs as much as the arithmetic.)
+        e0, e1, e2 = cx - p0, cy - p1, cz - p2
+        if bound != math.inf:
+            e0, e1, e2 = clip3(e0, e1, e2, bound)
+        p0, v0, a0 = p0 + gp * e0, v0 + gv * e0, a0 + ga * e0
+        p1, v1, a1 = p1 + gp * e1, v1 + gv * e1, a1 + ga * e1
+        p2, v2, a2 = p2 + gp * e2, v2 + gv * e2, a2 + ga * e2
         if self._imu_variance is not None:
+            # The IMU's acceleration carried to the CoM observes the acceleration row (gated).
             ix, iy, iz = imu_acceleration_in_world_m_s2.tolist()
             ax, ay, az = ax + ix, ay + iy, az + iz
-            correct_rows(horizontal, ACCELERATION, (ax, ay), acceleration_gain,
-                         acceleration_bound)  # fmt: skip
-            correct_rows(vertical, ACCELERATION, (az,), acceleration_gain, acceleration_bound)
-        h.set_rows(horizontal)
-        v.set_rows(vertical)
+            (gp, gv, ga), bound = acceleration
+            e0, e1, e2 = ax - a0, ay - a1, az - a2
+            if bound != math.inf:
+                e0, e1, e2 = clip3(e0, e1, e2, bound)
+            p0, v0, a0 = p0 + gp * e0, v0 + gv * e0, a0 + ga * e0
+            p1, v1, a1 = p1 + gp * e1, v1 + gv * e1, a1 + ga * e1
+            p2, v2, a2 = p2 + gp * e2, v2 + gv * e2, a2 + ga * e2
+        # set_rows' element writes (state rows p, v, a; the horizontal one has 2 columns)
+        state = self._horizontal_state_out
+        state[0], state[1], state[2], state[3], state[4], state[5] = p0, p1, v0, v1, a0, a1
+        state = self._vertical_state_out
+        state[0], state[1], state[2] = p2, v2, a2
         carried = self._carried_m_s2
         carried[0], carried[1], carried[2] = ax, ay, az
-        self._write_outputs(horizontal, vertical)
+        position, velocity, acceleration_out = self._outputs  # _write_outputs' writes
+        position[0], position[1], position[2] = p0, p1, p2
+        velocity[0], velocity[1], velocity[2] = v0, v1, v2
+        acceleration_out[0], acceleration_out[1], acceleration_out[2] = a0, a1, a2
 
     def _write_outputs(self, horizontal: list[list[float]], vertical: list[list[float]]) -> None:
         """``position_m``, ``velocity_m_s``, ``acceleration_m_s2`` from the two filters'

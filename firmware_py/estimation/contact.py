@@ -71,7 +71,9 @@ class FootContacts:
             in_contact[i] = now
             self.touched_down[i] = now and not before
             self.lifted_off[i] = before and not now
-            self.support_weight[i] = max(0.0, force - off) if now else 0.0
+            # max(0.0, force - off) as the builtin's comparison, without its call
+            above = force - off
+            self.support_weight[i] = (above if above > 0.0 else 0.0) if now else 0.0
 
     @property
     def loaded(self) -> bool:

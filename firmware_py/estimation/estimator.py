@@ -37,7 +37,6 @@ from firmware_py.estimation.com_filter import ComStateFilter
 from firmware_py.estimation.config import EstimatorConfig
 from firmware_py.estimation.contact import LEFT, RIGHT, SIDES, FootContacts
 from firmware_py.estimation.cop import (
-    cop_xy_in_sensor_frame,
     sensor_height_above_sole_m,
     weighted_mean_xy,
 )
@@ -321,23 +320,25 @@ class StateEstimator:
         weights = self.contacts.support_weight
         vertical = self.foot_vertical_force_n
         cops = [0.0, 0.0, 0.0, 0.0]  # x, y of LEFT, then of RIGHT [m], world
+        # the per-foot views as locals: each read once per foot
+        rotated, bottom_rows = self._cop_rotated, self._ft_bottom_rows
+        heights = self.sensor_height_m
         for i, torque in ((LEFT, left_torque_nm), (RIGHT, right_torque_nm)):
             fx, fy, fz = forces[i]
             # vertical_force_in_world_n in Python floats (its numpy scalar maths, bit for bit)
-            r20, r21, r22 = self._ft_bottom_rows[i].tolist()
+            r20, r21, r22 = bottom_rows[i].tolist()
             vertical[i] = r20 * fx + r21 * fy + r22 * fz
             if weights[i] > 0.0:  # carrying: its CoP is defined
                 tx, ty, _ = torque.tolist()
-                d = self.sensor_height_m[i]
-                x, y = cop_xy_in_sensor_frame(fx, fy, fz, tx, ty, d)
+                d = heights[i]
+                x, y = -(ty + fx * d) / fz, (tx - fy * d) / fz  # cop_xy_in_sensor_frame's
                 cop = self._cop_in_sensor_out[i]  # cop_in_sensor_frame's row, in floats
                 cop[0], cop[1], cop[2] = x, y, -d
                 # point_in_world: the rotation by ndarray.dot (the BLAS call np.matmul makes
                 # for this row-major matrix, without matmul's overhead: the same numbers),
                 # the translation added in Python floats.
-                self._ft_rotations[i].dot(self._cop_in_sensor_rows[i], out=self._cop_rotated)
-                (px, py, _), (tx, ty, _) = (self._cop_rotated.tolist(),
-                                            self._ft_positions[i].tolist())  # fmt: skip
+                self._ft_rotations[i].dot(self._cop_in_sensor_rows[i], out=rotated)
+                (px, py, _), (tx, ty, _) = rotated.tolist(), self._ft_positions[i].tolist()
                 cops[2 * i], cops[2 * i + 1] = px + tx, py + ty
             else:
                 cops[2 * i], cops[2 * i + 1], _ = self._sole_positions[i].tolist()
@@ -348,11 +349,13 @@ class StateEstimator:
         # air, or a landing's bounce) the last measured CoP is held. combine_cops_xy of the
         # floats just written.
         if weights[LEFT] > 0.0 or weights[RIGHT] > 0.0:  # contacts.loaded, without its call
+            # max(vertical, 0.0) as the builtin's comparison (the first kept unless the
+            # second is greater), without its call
+            wl, wr = vertical
+            wl = (0.0 if wl < 0.0 else wl) if weights[LEFT] > 0.0 else 0.0
+            wr = (0.0 if wr < 0.0 else wr) if weights[RIGHT] > 0.0 else 0.0
             out = e.cop_measured_in_world_m
-            out[0], out[1] = weighted_mean_xy(
-                lx, ly, max(vertical[LEFT], 0.0) if weights[LEFT] > 0.0 else 0.0,
-                rx, ry, max(vertical[RIGHT], 0.0) if weights[RIGHT] > 0.0 else 0.0,
-            )  # fmt: skip
+            out[0], out[1] = weighted_mean_xy(lx, ly, wl, rx, ry, wr)
 
     def _write_com_and_velocity(self, state: RobotState) -> None:
         """CoM, its velocity and the DCM into the estimate; the base velocity and ``v``."""

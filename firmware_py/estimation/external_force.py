@@ -76,6 +76,16 @@ def median_of_three(a: float, b: float, c: float) -> float:
     return max(min(a, b), min(max(a, b), c))
 
 
+def median3(a: float, b: float, c: float) -> float:
+    """:func:`median_of_three` with the builtins' comparisons written out (``min(x, y)`` is
+    ``y if y < x else x``, ``max`` with ``>``: the first argument kept on a tie, so signed
+    zeros and NaNs come out as theirs): one call instead of four."""
+    low = b if b < a else a  # min(a, b)
+    high = b if b > a else a  # max(a, b)
+    high = c if c < high else high  # min(max(a, b), c)
+    return high if high > low else low
+
+
 class BelowSensorMomentum:
     """``q = sum_i m_i (v_i - c_dot)`` [kg m/s], world axes: the momentum of the parts below the
     F/T sensors relative to the CoM, from the leg kinematics alone.
@@ -243,12 +253,12 @@ class ExternalForceObserver:
         rows[6:9] = rows[3:6]
         rows[3:6] = rows[0:3]
         rows[0], rows[1], rows[2] = residual
-        gain = min(self.config.gain_per_s * dt_s, 1.0)
+        gain = self.config.gain_per_s * dt_s
+        gain = 1.0 if gain > 1.0 else gain  # min(gain, 1.0)
         (ex, ey, ez), (rx, ry, rz) = self.raw_force_in_world_n.tolist(), residual
-        if self.config.median_of_three:  # median_of_three's min and max, inlined
-            rx = max(min(rx, one[0]), min(max(rx, one[0]), two[0]))
-            ry = max(min(ry, one[1]), min(max(ry, one[1]), two[1]))
-            rz = max(min(rz, one[2]), min(max(rz, one[2]), two[2]))
+        if self.config.median_of_three:
+            rx, ry, rz = (median3(rx, one[0], two[0]), median3(ry, one[1], two[1]),
+                          median3(rz, one[2], two[2]))  # fmt: skip
         fx, fy, fz = ex + gain * (rx - ex), ey + gain * (ry - ey), ez + gain * (rz - ez)
         f_hat = self._raw_force_out
         f_hat[0], f_hat[1], f_hat[2] = fx, fy, fz
@@ -267,7 +277,8 @@ class ExternalForceObserver:
         if self.elapsed_s <= self.config.bias_initial_s:
             weight = 1.0 / self._cycles
         elif math.hypot(dx, dy) < self.config.bias_freeze_force_n:
-            weight = min(dt_s / tau, 1.0)
+            weight = dt_s / tau
+            weight = 1.0 if weight > 1.0 else weight  # min(weight, 1.0)
         else:
             return bx, by
         bx, by = bx + weight * dx, by + weight * dy

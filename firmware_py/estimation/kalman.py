@@ -186,3 +186,14 @@ def clip_like_numpy(value: float, low: float, high: float) -> float:
     with its comparisons and its NaN propagation (a NaN operand on the left is kept)."""
     value = value if value != value or value > low else low
     return value if value != value or value < high else high
+
+
+def clip3(e0: float, e1: float, e2: float, bound: float) -> tuple[float, float, float]:
+    """:func:`clip_like_numpy` of three innovations to ``[-bound, bound]`` in one call (the
+    steady path's gate on x, y and z), the same comparisons."""
+    low = -bound
+    e0 = e0 if e0 != e0 or e0 > low else low
+    e1 = e1 if e1 != e1 or e1 > low else low
+    e2 = e2 if e2 != e2 or e2 > low else low
+    return (e0 if e0 != e0 or e0 < bound else bound, e1 if e1 != e1 or e1 < bound else bound,
+            e2 if e2 != e2 or e2 < bound else bound)  # fmt: skip

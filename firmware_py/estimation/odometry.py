@@ -217,8 +217,8 @@ class LegOdometry:
         in_contact, weights = contacts.in_contact, contacts.support_weight
         heaviest = 0.0
         for i in (LEFT, RIGHT):
-            if in_contact[i]:
-                heaviest = max(heaviest, weights[i])
+            if in_contact[i]:  # max(heaviest, w) as the builtin's comparison, no call
+                heaviest = weights[i] if weights[i] > heaviest else heaviest
         if heaviest <= 0.0:
             return  # every standing foot at the lift-off force: nothing to prefer
         bx, by, bz = base

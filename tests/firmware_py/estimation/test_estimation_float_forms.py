@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 import pytest
+from float_samples import draw, same
 
 from firmware_py.estimation import StateEstimator
 from firmware_py.estimation.config import ContactConfig, ExternalForceConfig
@@ -25,19 +26,6 @@ from firmware_py.model import RobotModel
 from firmware_py.runtime.state import RobotState
 
 DT = 0.005
-
-
-def same(a: object, b: object) -> bool:
-    return np.asarray(a, dtype=float).tobytes() == np.asarray(b, dtype=float).tobytes()
-
-
-def draw(rng: np.random.Generator, shape: tuple[int, ...]) -> np.ndarray:
-    """Normal numbers over 16 decades, with exact zeros and negative zeros mixed in."""
-    x = rng.normal(size=shape) * 10.0 ** rng.integers(-8, 8, size=shape)
-    pick = rng.random(shape)
-    x[pick < 0.08] = 0.0
-    x[(pick >= 0.08) & (pick < 0.16)] = -0.0
-    return x
 
 
 def test_correct_rows_is_numpy_x_plus_k_e() -> None:
