@@ -73,9 +73,7 @@ class DynamicsFeedforward:
         self._q_position, self._q_quaternion = self.q[0:3], self.q[3:7]
         self._v_linear, self._v_angular, self._a_linear = self.v[0:3], self.v[3:6], self.a[0:3]
         self._rotation = np.zeros((3, 3))
-        self._vec = np.zeros(3)
         self._jt_f = np.zeros(nv)
-        self._joint_scratch = np.zeros(len(names))
 
     def set_state(
         self,
