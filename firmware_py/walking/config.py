@@ -171,7 +171,14 @@ class WalkingConfig:
         solver: the eq. 7 solver of the optimized planner.
         control_period_s: the CoP and joint loop period [s].
         update_period_s: the step-timing update period [s].
-        weights: eq. 7's ``(a1, a2)`` [1/m^2].
+        weights: eq. 7's ``(a1, a2)`` [1/m^2]: the end-of-step DCM error weighs 100 times the
+            CoP's distance from the sole centre (the paper gives no values). On this robot the
+            timing can hardly shorten a step (the swing floor, ``min_swing_time_s`` 0.55 s, is
+            0.05 s under the nominal 0.6 s), so at the floor the CoP must take the error, as
+            eq. 5 does for fixed timing; equal weights hand ``1 / (1 + c^2)`` of it (``c =
+            e^(omega tau) - 1``) to the next step at every re-solve, the next step is shortened
+            again, and the error stays (DEVELOPING.md, "Why optimized timing falls where fixed
+            timing walks"). 10, 100 and 1000 give the same whole-robot sweep within a cell.
         dcm_tolerance_m: eq. 7's ``(Delta x, Delta y)`` [m]; None: the lipsim default.
         retime_cop_fraction: the optimized planner re-times a step only when the current plan
             asks eq. 5 for a CoP beyond this fraction of the CoP box's half-size [-] (0: at
@@ -195,7 +202,7 @@ class WalkingConfig:
     solver: SolverName = SolverName.ANALYTIC
     control_period_s: float = 0.005
     update_period_s: float = 0.1
-    weights: tuple[float, float] = (1.0, 1.0)
+    weights: tuple[float, float] = (1.0, 100.0)
     dcm_tolerance_m: tuple[float, float] | None = None
     retime_cop_fraction: float = 0.5
     retime_after_push_s: float = 0.3

@@ -74,8 +74,13 @@ def test_optimized_timing_shortens_a_pushed_step_and_lengthens_a_pulled_one(
     pulled = run_json(capsys, ["dev", "walk", "--push", "100@s3:0.5:-x", "--json"])
     for out in (pushed, pulled):
         assert out["fell"] is False and out["steps_taken"] == 11 and out["solves"] > 0
-    assert pushed["step_durations_s"][2] < 0.6 - 0.04
+    # The swing floor (0.55 s for a whole swing) leaves the timing 50 ms under the nominal 0.6 s.
+    assert pushed["step_durations_s"][2] <= 0.6 - 0.03
     assert pulled["step_durations_s"][2] > 0.6 + 0.1
+    # The CoP takes what the timing cannot, so the steps after the next are nominal again
+    # (with equal eq. 7 weights they were re-timed to 0.94-1.06 s).
+    for out in (pushed, pulled):
+        assert all(0.55 <= d <= 0.7 for d in out["step_durations_s"][4:])
 
 
 def test_json_stdout_is_one_object_even_at_the_file_descriptor(

@@ -19,7 +19,7 @@ from sim_bus.dxl import InProcessTransport, build_chains, parse_motors
 from tools.sim_walk.result import push_text
 from tools.sim_walk.run import current_limit_scale
 from tools.sim_walk.stages import WalkingStageFactory
-from tools.sim_walk.sweep import SimSweepCell, ratio_summary
+from tools.sim_walk.sweep import SimSweepCell, at_search_top, ratio_summary
 from tools.sim_walk.table1 import WalkOutcome, cell
 from tools.sim_walk.wire import MeteredTransport
 
@@ -97,3 +97,13 @@ def test_the_sweep_ratio_leaves_out_cells_where_fixed_survives_nothing() -> None
     summary = ratio_summary(cells)
     assert math.isclose(summary["optimized_over_fixed_mean"], 1.25)
     assert math.isclose(summary["optimized_over_fixed_sagittal_mean"], 1.25)
+
+
+def test_a_limit_at_the_search_top_is_marked_as_a_lower_bound() -> None:
+    from tools.commands.sim_sweep import limit_text
+
+    assert at_search_top(SimSweepCell(0.0, 0.5, 400.0, 150.0, 6), 400.0)
+    assert at_search_top(SimSweepCell(0.0, 0.5, 100.0, 400.0, 6), 400.0)
+    assert not at_search_top(SimSweepCell(0.0, 0.5, 375.0, 150.0, 6), 400.0)
+    assert limit_text(400.0, 400.0) == "400+" and limit_text(225.0, 400.0) == "225"
+    assert limit_text(-1.0, 400.0) == "-1"

@@ -18,12 +18,17 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--phases", type=int, default=3, help="onset-phase bins (default 3)")
     parser.add_argument("--tolerance", type=float, default=25.0, metavar="N",
                         help="bisection tolerance (default 25 N)")
-    parser.add_argument("--max-force", type=float, default=200.0, metavar="N",
-                        help="largest force tried (default 200 N)")
+    parser.add_argument("--max-force", type=float, default=400.0, metavar="N",
+                        help="largest force tried (default 400 N); a limit there is marked +")
     parser.add_argument("--duration", type=float, default=0.1, metavar="S",
                         help="push duration (default 0.1 s)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
+
+
+def limit_text(force_n: float, max_force_n: float) -> str:
+    """A cell's limit [N] as printed: ``+`` when it is the search's top (a lower bound)."""
+    return f"{force_n:.0f}+" if force_n >= max_force_n else f"{force_n:.0f}"
 
 
 def run(args: argparse.Namespace) -> int:
@@ -32,7 +37,7 @@ def run(args: argparse.Namespace) -> int:
 
     from sim_bus.robot.stdio import c_stdout_to_stderr
     from tools.errors import CliError
-    from tools.sim_walk.sweep import SimSweepConfig, ratio_summary, run_sweep
+    from tools.sim_walk.sweep import SimSweepConfig, at_search_top, ratio_summary, run_sweep
 
     if args.directions < 1 or args.phases < 1 or args.jobs < 1:
         raise CliError("--directions, --phases and --jobs: must be >= 1")
@@ -54,9 +59,14 @@ def run(args: argparse.Namespace) -> int:
           "without a push", file=human)
     print(f"{'direction':>10} {'phase':>6} {'fixed':>8} {'optimized':>10} {'walks':>6}",
           file=human)
+    top = config.max_force_n
     for c in cells:
-        print(f"{c.direction_deg:>9.0f}° {c.phase:>6.2f} {c.fixed_max_force_n:>8.0f} "
-              f"{c.optimized_max_force_n:>10.0f} {c.walks:>6}", file=human)
+        print(f"{c.direction_deg:>9.0f}° {c.phase:>6.2f} {limit_text(c.fixed_max_force_n, top):>8} "
+              f"{limit_text(c.optimized_max_force_n, top):>10} {c.walks:>6}", file=human)
+    capped = sum(at_search_top(c, top) for c in cells)
+    if capped:
+        print(f"+: survived the largest force tried ({capped} cells; raise --max-force)",
+              file=human)
     for key, value in summary.items():
         print(f"{key}: {'-' if value is None else f'{value:.2f}'}", file=human)
     if args.json:
@@ -72,6 +82,7 @@ def run(args: argparse.Namespace) -> int:
             out[f"{key}_optimized_max_impulse_ns"] = (max(c.optimized_max_force_n, 0.0)
                                                       * config.duration_s)
         out.update(summary)
+        out["cells_at_search_top"] = capped
         out["walks"] = sum(c.walks for c in cells)
         print(json.dumps(out))
     return 0

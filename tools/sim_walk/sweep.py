@@ -35,7 +35,9 @@ class SimSweepConfig:
     step: int = 3
     duration_s: float = 0.1
     tolerance_n: float = 25.0
-    max_force_n: float = 200.0
+    #: Fixed timing survives 200-225 N forward late in the step: a lower top would cap its
+    #: limit and the ratio with it.
+    max_force_n: float = 400.0
     jobs: int = 2
 
     @property
@@ -113,6 +115,12 @@ def run_sweep(config: SimSweepConfig, progress: Callable[[int], None] | None = N
             if progress is not None:
                 progress(1)
     return tuple(cells)
+
+
+def at_search_top(cell: SimSweepCell, max_force_n: float) -> bool:
+    """Whether either limit of ``cell`` is the search's top: survived the largest force tried,
+    so it is a lower bound (and the cell's ratio with it)."""
+    return max(cell.fixed_max_force_n, cell.optimized_max_force_n) >= max_force_n
 
 
 def ratio_summary(cells: tuple[SimSweepCell, ...]) -> dict[str, float | None]:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import pytest
@@ -128,3 +129,29 @@ def test_swing_floor_raises_the_lower_bound_but_never_past_the_upper() -> None:
     capped = swing_floored_problem(late, 0.95, 1.0, 0.55)
     assert capped.remaining_time_bounds[0] <= capped.remaining_time_bounds[1]
     assert capped.remaining_time_bounds[1] == pytest.approx(late.remaining_time_bounds[1])
+
+
+def end_of_step_error_at_the_swing_floor(weights: tuple[float, float] | None) -> float:
+    """The planned end-of-step DCM's distance from the nominal one [m], when the DCM is 4 cm
+    ahead half-way through step 1 (the swing floor then keeps the step within 25 ms of its
+    nominal end)."""
+    config = WalkingConfig(timing=Timing.OPTIMIZED)
+    if weights is not None:
+        config = dataclasses.replace(config, weights=weights)
+    planner = WalkingPlanner(config)
+    start = into_single_support(planner)
+    nominal = planner.schedule.step_plan.dcm_target_in_world
+    dcm = nominal_dcm(planner, 0.3)
+    state = state_at(start + 0.3, (dcm[0] + 0.04, dcm[1]), loaded=False)
+    planner.plan(state, state.plan)
+    assert planner.solves == 1
+    assert planner.last_problem.remaining_time_bounds[0] == pytest.approx(0.275)
+    end = planner.schedule.step_plan.dcm_target_in_world
+    return math.hypot(end[0] - nominal[0], end[1] - nominal[1])
+
+
+def test_at_the_swing_floor_the_cop_takes_the_error_the_timing_cannot() -> None:
+    # Equal weights would leave the next step more than half of it (and it would be
+    # shortened again); the default weights leave it under half a millimetre.
+    assert end_of_step_error_at_the_swing_floor((1.0, 1.0)) > 0.02
+    assert end_of_step_error_at_the_swing_floor(None) < 5e-4
