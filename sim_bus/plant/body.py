@@ -26,8 +26,9 @@ rotor adds N^2 J only to its own joint's diagonal of the mass matrix, whereas a 
 also weighs on every parent joint with a parallel axis and on the floating base's rotation.
 Standing, it raises the whole body's pitch inertia about its CoM from 4.4 to 9.0 kg m^2 and
 about the soles from 23.5 to 28.1 kg m^2 (+20 %): the plant tips over somewhat more slowly
-than the real robot would. (An exact alternative, a rotor link geared to each joint by a
-JOINT_GEAR constraint, is left for later.)
+than the real robot would. ``PlantConfig.rotor_momentum_correction`` cancels that fake
+momentum with a torque on the pelvis (:mod:`.rotor`). (An exact alternative, a rotor link
+geared to each joint by a JOINT_GEAR constraint, makes a step 4x as expensive.)
 It is done after loading rather than in the URDF because the URDF importer zeroes any
 inertia tensor that breaks the triangle inequality, which this one does.
 """

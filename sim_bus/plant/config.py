@@ -21,6 +21,10 @@ class PlantConfig:
       acts as damping F_c / scale; no static friction is modelled).
     - ``reflected_inertia`` / ``joint_friction``: model the gearbox's reflected rotor inertia
       and the joint friction (both from the robot description); off only for experiments.
+    - ``rotor_momentum_correction``: cancel the lumped rotor inertia's fake whole-body angular
+      momentum with a torque on the pelvis (:mod:`.rotor`); the joints keep their reflected
+      inertia, as in the firmware's armature model. Off by default: the walking controller
+      is tuned on the lumped plant (DEVELOPING.md, "Diagnosing the whole-stack walk").
     - ``spawn_clearance_m``: the soles start this far above the support surface.
     - ``initial_joint_noise_rad``: standard deviation of noise on the standing posture at
       spawn, drawn from the plant's seeded numpy Generator (0: none).
@@ -37,6 +41,7 @@ class PlantConfig:
     coulomb_velocity_scale_rad_s: float = 0.01
     reflected_inertia: bool = True
     joint_friction: bool = True
+    rotor_momentum_correction: bool = False
     spawn_clearance_m: float = 0.0002
     initial_joint_noise_rad: float = 0.0
     seed: int = 0

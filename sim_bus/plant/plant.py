@@ -21,6 +21,7 @@ from sim_bus.errors import SimBusError
 from sim_bus.plant.body import BASE, RobotBody, whole_body_com
 from sim_bus.plant.config import PlantConfig
 from sim_bus.plant.joints import JointArrays, PlantJoint
+from sim_bus.plant.rotor import RotorMomentumCorrection
 from sim_bus.plant.sensing import (
     ContactPoint,
     ImuDifferentiator,
@@ -112,6 +113,10 @@ class Plant:
             self._ft_joints[foot.side] = (self.body.joint_index[sensor.joint], com)
         positions = standing_joint_positions(self.description, self.config, self.rng)
         spawn_standing(self.body, self.terrain, self.config, positions)
+        self._rotor = (RotorMomentumCorrection(self.body, self.description,
+                                               self.config.time_step_s)
+                       if self.config.rotor_momentum_correction and self.config.reflected_inertia
+                       else None)
         self.joint_arrays.torque_command_nm[:] = 0.0
         self._pushes: list[Push] = []
         self._step_count = 0
@@ -171,7 +176,12 @@ class Plant:
                     body.link_com(index),
                     pybullet.WORLD_FRAME,
                 )
+        rotor = self._rotor
+        if rotor is not None:
+            rotor.apply()
         pybullet.stepSimulation(physicsClientId=client_id)
+        if rotor is not None:
+            rotor.update()
         self._step_count += 1
         self._read_joints()
         self._imu_state = body.frame_state_tuple(self._imu_index)
@@ -230,6 +240,8 @@ class Plant:
         self._after_state_change()
 
     def _after_state_change(self) -> None:
+        if self._rotor is not None:
+            self._rotor.restart()
         self._read_joints()
         self._imu_state = self.body.frame_state_tuple(self._imu_index)
         self._imu.reset(self._imu_state[2])

@@ -15,7 +15,7 @@ from tools.sim_walk.config import SimWalkConfig
 from tools.sim_walk.run import run_sim_walk
 
 KEYS = (
-    "timing", "seed", "steps_planned", "steps_taken", "fell", "fall_reason", "survived",
+    "timing", "seed", "rotors", "steps_planned", "steps_taken", "fell", "fall_reason", "survived",
     "landing_errors_m", "max_landing_error_m", "step_durations_s", "rms_cop_error_m",
     "rms_cop_error_truth_m", "rms_cop_command_error_m", "rms_cop_error_definition", "pushes",
     "push_onsets_s", "push_detections", "push_detection_latencies_s", "controller_median_us",
@@ -64,3 +64,12 @@ def test_a_step_phase_push_starts_in_that_single_support_and_a_timed_one_on_time
     expected = walking.settle_s + gait.initial_transfer_s + 0.5 * gait.single_support_s
     assert by_step is not None and abs(by_step - expected) <= 0.0051
     assert by_time is not None and abs(by_time - 0.2) <= 1e-9
+
+
+def test_corrected_rotors_walk_and_say_so(capsys: pytest.CaptureFixture[str]) -> None:
+    code = cli.main(["sim", "walk", "--rotors", "corrected", "--steps", "2", "--json"])
+    captured = capsys.readouterr()
+    assert code == 0, captured.err
+    summary = json.loads(captured.out)
+    assert summary["rotors"] == "corrected" and summary["survived"]
+    assert "; corrected rotors" in captured.err

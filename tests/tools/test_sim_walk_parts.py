@@ -3,9 +3,11 @@ the gated stages, the push text, the Table I cells and the sweep's ratios."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
+import pytest
 
 from firmware_py.busmaster import BusMasterConfig
 from firmware_py.busmaster.layout import chain_layouts
@@ -16,6 +18,7 @@ from firmware_py.walking.joint import motor_current_limits_a
 from protocol.dxl import build_ping
 from protocol.robot import load_robot_description
 from sim_bus.dxl import InProcessTransport, build_chains, parse_motors
+from tools.sim_walk.config import SimWalkConfig
 from tools.sim_walk.result import push_text
 from tools.sim_walk.run import current_limit_scale
 from tools.sim_walk.stages import WalkingStageFactory
@@ -107,3 +110,24 @@ def test_a_limit_at_the_search_top_is_marked_as_a_lower_bound() -> None:
     assert not at_search_top(SimSweepCell(0.0, 0.5, 375.0, 150.0, 6), 400.0)
     assert limit_text(400.0, 400.0) == "400+" and limit_text(225.0, 400.0) == "225"
     assert limit_text(-1.0, 400.0) == "-1"
+
+
+@pytest.mark.parametrize("realistic", [False, True])
+def test_the_controller_model_matches_the_plant_rotors(realistic: bool) -> None:
+    description = load_robot_description()
+    factory = WalkingStageFactory(WalkingConfig(), 0.05, capacity=8, realistic_rotors=realistic)
+    factory(description, None)  # type: ignore[arg-type]
+    assert factory.built is not None
+    model = factory.built.controller.model.model
+    # Corrected plant: the firmware's armature model; lumped plant: no armature (the reflected
+    # inertia is in the links instead).
+    assert bool(np.any(model.armature > 0.0)) is realistic
+
+
+def test_corrected_rotors_turn_on_the_plant_correction_and_nothing_else() -> None:
+    base = SimWalkConfig()
+    corrected = base.with_corrected_rotors()
+    assert corrected.sim.plant.rotor_momentum_correction
+    assert not base.sim.plant.rotor_momentum_correction
+    assert dataclasses.replace(corrected.sim.plant, rotor_momentum_correction=False) \
+        == base.sim.plant

@@ -44,6 +44,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="FORCE@WHEN[:DIR][/DURATION], e.g. 100@s3:0.5:x/0.1 (repeatable)")
     parser.add_argument("--steps", type=int, default=11, help="steps in the plan (default 11)")
     parser.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
+    parser.add_argument("--rotors", choices=("lumped", "corrected"), default="lumped",
+                        help="lumped: the plant's reflected rotor inertia in the driven links, "
+                        "the controller on the matching model (default); corrected: the "
+                        "lumped rotors' fake whole-body momentum cancelled, the controller on "
+                        "the firmware's (real robot's) armature model")
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="write the recording, summary.json and the figures into DIR")
@@ -88,6 +93,8 @@ def run(args: argparse.Namespace) -> int:
     from tools.sim_walk.run import run_sim_walk
 
     config = walk_config(args.timing, args.push, args.steps, args.seed)
+    if args.rotors == "corrected":
+        config = config.with_corrected_rotors()
     human = sys.stderr if args.json else sys.stdout
     with c_stdout_to_stderr():
         walk = _published_walk(config, args, human) if args.publish else run_sim_walk(config)

@@ -81,6 +81,13 @@ class SimWalkConfig:
         """The same walk with another timing mode."""
         return dataclasses.replace(self, walking=dataclasses.replace(self.walking, timing=timing))
 
+    def with_corrected_rotors(self) -> SimWalkConfig:
+        """The same walk on a plant that cancels its lumped rotors' fake momentum
+        (``PlantConfig.rotor_momentum_correction``); the controller then gets the firmware's
+        own model, the real robot's (:class:`~tools.sim_walk.stages.WalkingStageFactory`)."""
+        plant = dataclasses.replace(self.sim.plant, rotor_momentum_correction=True)
+        return dataclasses.replace(self, sim=dataclasses.replace(self.sim, plant=plant))
+
     def budget_s(self) -> float:
         """The longest the walk may take from the walk command to rest [s]."""
         w, g = self.walking, self.walking.gait

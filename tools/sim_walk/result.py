@@ -28,6 +28,7 @@ class WalkResult:
 
     timing: str
     seed: int
+    rotors: str
     steps_planned: int
     steps_taken: int
     fell: bool
@@ -84,7 +85,8 @@ class WalkResult:
                               for x in self.push_detection_latencies_s) or "-"
         return "\n".join([
             f"strider sim walk: {self.timing} timing, seed {self.seed}, whole stack in lockstep "
-            f"(Protocol 2.0 chains, CAN sensors, 200 Hz runtime, estimator)",
+            f"(Protocol 2.0 chains, CAN sensors, 200 Hz runtime, estimator)"
+            + ("" if self.rotors == "lumped" else f"; {self.rotors} rotors"),
             f"  steps taken: {self.steps_taken}/{self.steps_planned}   fell: {fell}",
             f"  landing error (sole centre to brick centre): max "
             f"{self.max_landing_error_m * 1e3:.1f} mm over {len(self.landing_errors_m)} steps",
@@ -154,6 +156,7 @@ def make_result(config: SimWalkConfig, glue: WalkGlue, summary: RunSummary,
     sim_time = glue.cycles * 0.005
     return WalkResult(
         timing=str(config.timing), seed=config.seed,
+        rotors="corrected" if config.sim.plant.rotor_momentum_correction else "lumped",
         steps_planned=config.walking.gait.step_count, steps_taken=steps, fell=fell,
         fall_reason=(referee.fall_reason if referee is not None and referee.fall_reason
                      else (summary.fault or "walk never started" if fell else "")),

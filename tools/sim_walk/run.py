@@ -101,7 +101,8 @@ def run_sim_walk(config: SimWalkConfig,
         runtime = app_config(config, sim.description)
         assert runtime.run.duration_s is not None
         max_cycles = math.ceil(runtime.run.duration_s / runtime.run.period_s) + 200
-        factory = WalkingStageFactory(config.walking, terrain.start_support_height_m, max_cycles)
+        factory = WalkingStageFactory(config.walking, terrain.start_support_height_m, max_cycles,
+                                      config.sim.plant.rotor_momentum_correction)
         meters = [MeteredTransport(sim.transports[name]) for name in sim.description.chains]
         glue = WalkGlue(config, sim, factory, meters, max_cycles)
         glue.on_cycle = on_cycle

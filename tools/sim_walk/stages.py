@@ -21,7 +21,8 @@ The switch (:class:`WalkSwitch`) is thrown by the lockstep glue once the runtime
 Both gated stages share one pinocchio model with the estimator (kinematics are identical);
 the controller's dynamics use the plant-matched model of the direct harness
 (:func:`tools.harness.plant_model.plant_matched_model`: the reflected rotor inertia lumped into
-the driven links, as the PyBullet plant has it).
+the driven links, as the PyBullet plant has it), or the firmware's own model when the plant
+cancels its rotors' fake momentum (``PlantConfig.rotor_momentum_correction``).
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ from firmware_py.app import AppConfig, Stages
 from firmware_py.app.standing_plan import StandingPlanner
 from firmware_py.estimation import StateEstimator
 from firmware_py.estimation.config import EstimatorConfig, OdometryConfig, PushConfig
+from firmware_py.model import RobotModel
 from firmware_py.runtime.state import JointCommand, PlanState, RobotState
 from firmware_py.walking.config import WalkingConfig
 from firmware_py.walking.controller import StandingController, WalkingController
@@ -133,7 +135,8 @@ def estimator_config(support_height_m: float) -> EstimatorConfig:
 class WalkingStageFactory:
     """A :data:`~firmware_py.app.StageFactory` for the walk; ``built`` after the app called it."""
 
-    def __init__(self, walking: WalkingConfig, support_height_m: float, capacity: int) -> None:
+    def __init__(self, walking: WalkingConfig, support_height_m: float, capacity: int,
+                 realistic_rotors: bool = False) -> None:
         # The swing leg's IK from the upright reference pelvis (not the estimator's attitude,
         # whose few tenths of a degree of bias would tilt every landing), and the swing path
         # ending 5 mm above the brick (the estimate's height drifts by a few mm over the walk).
@@ -141,10 +144,14 @@ class WalkingStageFactory:
             walking.swing, measured_pelvis=False, landing_clearance_m=LANDING_CLEARANCE_M))
         self.support_height_m = support_height_m
         self.capacity = capacity
+        self.realistic_rotors = realistic_rotors
         self.built: WalkingStages | None = None
 
     def __call__(self, description: RobotDescription, config: AppConfig) -> Stages:
-        model = plant_matched_model(description)
+        # Against a plant that cancels its lumped rotors' fake momentum the firmware's own
+        # model (the reflected inertia as each joint's armature, the real robot's) matches it.
+        model = (RobotModel(description) if self.realistic_rotors
+                 else plant_matched_model(description))
         switch = WalkSwitch()
         estimator = StateEstimator(model, description, estimator_config(self.support_height_m))
         planner = WalkingPlanner(self.walking)
