@@ -131,3 +131,29 @@ def test_corrected_rotors_turn_on_the_plant_correction_and_nothing_else() -> Non
     assert not base.sim.plant.rotor_momentum_correction
     assert dataclasses.replace(corrected.sim.plant, rotor_momentum_correction=False) \
         == base.sim.plant
+
+
+class CapturedConfigError(Exception):
+    """Raised by the fakes below with the config the command built."""
+
+
+@pytest.mark.parametrize(("argv", "module", "function"), [
+    (["sim", "table1", "--rotors", "corrected"], "tools.sim_walk.table1", "make_table1"),
+    (["sim", "sweep", "--rotors", "corrected"], "tools.sim_walk.sweep", "run_sweep"),
+])
+def test_table1_and_sweep_walk_on_the_rotors_asked_for(
+        monkeypatch: pytest.MonkeyPatch, argv: list[str], module: str, function: str) -> None:
+    import importlib
+
+    from tools import cli
+
+    def capture(config, *args, **kwargs):
+        raise CapturedConfigError(config)
+
+    monkeypatch.setattr(importlib.import_module(module), function, capture)
+    with pytest.raises(CapturedConfigError) as caught:
+        cli.main(argv)
+    assert caught.value.args[0].walk.rotors == "corrected"
+    with pytest.raises(CapturedConfigError) as caught:
+        cli.main(argv[:2])
+    assert caught.value.args[0].walk.rotors == "lumped"

@@ -6,6 +6,8 @@ import argparse
 import json
 import sys
 
+from tools.commands.sim_walk import add_rotors_argument, with_rotors
+
 NAME = ("sim", "sweep")
 HELP = (
     "the push sweep through the whole stack: largest survivable push (bisection) per "
@@ -23,6 +25,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--duration", type=float, default=0.1, metavar="S",
                         help="push duration (default 0.1 s)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
+    add_rotors_argument(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
 
 
@@ -37,13 +40,15 @@ def run(args: argparse.Namespace) -> int:
 
     from sim_bus.robot.stdio import c_stdout_to_stderr
     from tools.errors import CliError
+    from tools.sim_walk.config import SimWalkConfig
     from tools.sim_walk.sweep import SimSweepConfig, at_search_top, ratio_summary, run_sweep
 
     if args.directions < 1 or args.phases < 1 or args.jobs < 1:
         raise CliError("--directions, --phases and --jobs: must be >= 1")
     if args.tolerance <= 0.0 or args.max_force <= 0.0 or args.duration <= 0.0:
         raise CliError("--tolerance, --max-force and --duration: must be > 0")
-    config = SimSweepConfig(directions=args.directions, phases=args.phases,
+    config = SimSweepConfig(walk=with_rotors(SimWalkConfig(), args.rotors),
+                            directions=args.directions, phases=args.phases,
                             tolerance_n=args.tolerance, max_force_n=args.max_force,
                             duration_s=args.duration, jobs=args.jobs)
     total = args.directions * args.phases
@@ -73,7 +78,8 @@ def run(args: argparse.Namespace) -> int:
         out: dict[str, object] = {"directions": config.directions, "phases": config.phases,
                                   "push_step": config.step, "push_duration_s": config.duration_s,
                                   "bisection_tolerance_n": config.tolerance_n,
-                                  "max_force_n": config.max_force_n}
+                                  "max_force_n": config.max_force_n,
+                                  "rotors": config.walk.rotors}
         for c in cells:
             key = f"d{c.direction_deg:g}_p{c.phase:g}"
             out[f"{key}_fixed_max_force_n"] = c.fixed_max_force_n

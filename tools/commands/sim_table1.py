@@ -8,6 +8,8 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
+from tools.commands.sim_walk import add_rotors_argument, with_rotors
+
 if TYPE_CHECKING:  # for annotations only: the top level imports the standard library alone
     from tools.sim_walk.table1 import SimTable1
 
@@ -29,6 +31,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--max-force", type=float, default=200.0, metavar="N",
                         help="upper end of that bisection (default 200 N)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
+    add_rotors_argument(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
 
 
@@ -37,6 +40,7 @@ def run(args: argparse.Namespace) -> int:
 
     from sim_bus.robot.stdio import c_stdout_to_stderr
     from tools.errors import CliError
+    from tools.sim_walk.config import SimWalkConfig
     from tools.sim_walk.table1 import SimTableConfig, make_table1, walks_needed
 
     if args.seeds < 1 or args.jobs < 1:
@@ -45,7 +49,8 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f"--phases: each must be in [0, 1], got {args.phases}")
     if args.tolerance <= 0.0 or args.max_force <= 0.0 or any(f <= 0 for f in args.levels):
         raise CliError("--tolerance, --max-force and --levels: must be > 0")
-    config = SimTableConfig(levels_n=tuple(args.levels), phases=tuple(args.phases),
+    config = SimTableConfig(walk=with_rotors(SimWalkConfig(), args.rotors),
+                            levels_n=tuple(args.levels), phases=tuple(args.phases),
                             seeds=args.seeds, tolerance_n=args.tolerance,
                             max_force_n=args.max_force, jobs=args.jobs)
     bisection = math.ceil(math.log2(config.max_force_n / config.tolerance_n)) + 2
@@ -139,7 +144,7 @@ def to_json(table: SimTable1) -> dict[str, object]:
         "push_duration_s": c.duration_s, "bisection_tolerance_n": c.tolerance_n,
         "fixed_max_survived_force_n": _finite(table.fixed_max_survived_n),
         "fixed_fall_force_n": _finite(table.fixed_fall_force_n),
-        "walks": len(table.walks),
+        "walks": len(table.walks), "rotors": c.walk.rotors,
     }
     for name, cells in table.rows.items():
         for key, x in zip(keys, cells, strict=True):

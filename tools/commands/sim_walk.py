@@ -44,11 +44,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="FORCE@WHEN[:DIR][/DURATION], e.g. 100@s3:0.5:x/0.1 (repeatable)")
     parser.add_argument("--steps", type=int, default=11, help="steps in the plan (default 11)")
     parser.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
-    parser.add_argument("--rotors", choices=("lumped", "corrected"), default="lumped",
-                        help="lumped: the plant's reflected rotor inertia in the driven links, "
-                        "the controller on the matching model (default); corrected: the "
-                        "lumped rotors' fake whole-body momentum cancelled, the controller on "
-                        "the firmware's (real robot's) armature model")
+    add_rotors_argument(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="write the recording, summary.json and the figures into DIR")
@@ -61,6 +57,20 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="with --publish: connect here (repeatable)")
     parser.add_argument("--wait", type=float, default=10.0, metavar="S",
                         help="with --publish: wait this long for a subscriber first (default 10)")
+
+
+def add_rotors_argument(parser: argparse.ArgumentParser) -> None:
+    """``--rotors lumped|corrected`` (``sim walk``, ``sim table1``, ``sim sweep``)."""
+    parser.add_argument("--rotors", choices=("lumped", "corrected"), default="lumped",
+                        help="lumped: the plant's reflected rotor inertia in the driven links, "
+                        "the controller on the matching model (default); corrected: the "
+                        "lumped rotors' fake whole-body momentum cancelled, the controller on "
+                        "the firmware's (real robot's) armature model")
+
+
+def with_rotors(config: SimWalkConfig, rotors: str) -> SimWalkConfig:
+    """``config`` on the plant ``--rotors`` names."""
+    return config.with_corrected_rotors() if rotors == "corrected" else config
 
 
 def walk_config(timing: str, pushes: list[str], steps: int, seed: int) -> SimWalkConfig:
@@ -92,9 +102,7 @@ def run(args: argparse.Namespace) -> int:
     from tools.sim_walk.output import write_outputs
     from tools.sim_walk.run import run_sim_walk
 
-    config = walk_config(args.timing, args.push, args.steps, args.seed)
-    if args.rotors == "corrected":
-        config = config.with_corrected_rotors()
+    config = with_rotors(walk_config(args.timing, args.push, args.steps, args.seed), args.rotors)
     human = sys.stderr if args.json else sys.stdout
     with c_stdout_to_stderr():
         walk = _published_walk(config, args, human) if args.publish else run_sim_walk(config)

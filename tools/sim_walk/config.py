@@ -88,6 +88,11 @@ class SimWalkConfig:
         plant = dataclasses.replace(self.sim.plant, rotor_momentum_correction=True)
         return dataclasses.replace(self, sim=dataclasses.replace(self.sim, plant=plant))
 
+    @property
+    def rotors(self) -> str:
+        """``"corrected"`` on a plant that cancels its rotors' fake momentum, else ``"lumped"``."""
+        return "corrected" if self.sim.plant.rotor_momentum_correction else "lumped"
+
     def budget_s(self) -> float:
         """The longest the walk may take from the walk command to rest [s]."""
         w, g = self.walking, self.walking.gait

@@ -156,7 +156,7 @@ def make_result(config: SimWalkConfig, glue: WalkGlue, summary: RunSummary,
     sim_time = glue.cycles * 0.005
     return WalkResult(
         timing=str(config.timing), seed=config.seed,
-        rotors="corrected" if config.sim.plant.rotor_momentum_correction else "lumped",
+        rotors=config.rotors,
         steps_planned=config.walking.gait.step_count, steps_taken=steps, fell=fell,
         fall_reason=(referee.fall_reason if referee is not None and referee.fall_reason
                      else (summary.fault or "walk never started" if fell else "")),
