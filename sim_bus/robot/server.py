@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Literal, TextIO
 
+from sim_bus.plant.config import PlantConfig
 from sim_bus.robot.config import RobotSimConfig, TerrainName
 from sim_bus.robot.errors import RobotSimError
 from sim_bus.robot.realtime import RobotServer
@@ -31,7 +32,8 @@ from sim_bus.robot.stdio import c_stdout_to_stderr
 @dataclass(frozen=True)
 class ServeOptions:
     """What ``--robot`` serving takes: endpoint kind and TCP base port (0: any free ports),
-    the SLCAN pty, the pacing (simulated s per wall s), seed, terrain and a bound [s]."""
+    the SLCAN pty, the pacing (simulated s per wall s), seed, terrain, a bound [s] and the
+    rotors."""
 
     kind: Literal["pty", "tcp"] = "pty"
     tcp_base_port: int = 0
@@ -40,6 +42,10 @@ class ServeOptions:
     seed: int = 0
     terrain: TerrainName = "flat"
     duration_s: float | None = None
+    #: Cancel the lumped rotors' fake whole-body momentum (``PlantConfig.
+    #: rotor_momentum_correction``): the plant then moves as the firmware's armature model
+    #: (the real robot's, which ``strider run`` uses) says.
+    corrected_rotors: bool = False
 
     def __post_init__(self) -> None:
         if not 0 <= self.tcp_base_port <= 65535 - 2:
@@ -59,7 +65,8 @@ def serve_robot(
     quiet = c_stdout_to_stderr() if out is sys.stdout else contextlib.nullcontext()
     with quiet:
         server = RobotServer(
-            RobotSimConfig(terrain=options.terrain),
+            RobotSimConfig(terrain=options.terrain,
+                           plant=PlantConfig(rotor_momentum_correction=options.corrected_rotors)),
             seed=options.seed,
             kind=options.kind,
             tcp_port=options.tcp_base_port,
@@ -72,6 +79,7 @@ def serve_robot(
         out.flush()
         print(
             f"strider robot: {options.terrain} terrain, seed {options.seed}, "
+            f"{'corrected' if options.corrected_rotors else 'lumped'} rotors, "
             f"{options.realtime_factor:g}x real time; motors start with torque off, the pelvis "
             "held until every leg motor has torque on",
             file=err,
@@ -99,6 +107,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--realtime-factor", type=float, default=1.0, metavar="X")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--terrain", choices=("flat", "bricks"), default="flat")
+    parser.add_argument("--rotors", choices=("lumped", "corrected"), default="lumped",
+                        help="see ServeOptions.corrected_rotors")
     parser.add_argument("--duration", type=float, metavar="S", help="stop after S wall seconds")
 
 
@@ -112,6 +122,7 @@ def options_from(args: argparse.Namespace) -> ServeOptions:
         seed=args.seed,
         terrain=args.terrain,
         duration_s=args.duration,
+        corrected_rotors=args.rotors == "corrected",
     )
 
 

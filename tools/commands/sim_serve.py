@@ -53,6 +53,11 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--terrain", choices=("flat", "bricks"), default="flat", help="--robot: terrain"
     )
+    parser.add_argument(
+        "--rotors", choices=("lumped", "corrected"), default="lumped",
+        help="--robot: corrected cancels the lumped rotor inertia's fake whole-body momentum "
+        "(the plant then moves as the firmware's armature model, which strider run uses, says)",
+    )
     where = parser.add_mutually_exclusive_group()
     where.add_argument("--pty", action="store_true", help="one pty per chain (the default)")
     where.add_argument(

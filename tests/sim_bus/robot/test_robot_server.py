@@ -179,3 +179,27 @@ def test_run_freezes_what_start_up_built_out_of_the_collectors_way() -> None:
     finally:
         gc.unfreeze()
         server.close()
+
+
+def test_the_served_robot_can_have_corrected_rotors(capsys: pytest.CaptureFixture[str]) -> None:
+    import unittest.mock
+
+    from sim_bus.robot import server as server_module
+
+    built = []
+    real = server_module.RobotServer
+
+    def spy(config, **kwargs):
+        built.append(config.plant.rotor_momentum_correction)
+        return real(config, **kwargs)
+
+    with socket.socket() as probe:  # a free base port, as above
+        probe.bind(("127.0.0.1", 0))
+        base = probe.getsockname()[1]
+    with unittest.mock.patch.object(server_module, "RobotServer", spy):
+        argv = ["sim", "serve", "--robot", "--tcp", str(base), "--duration", "0.2"]
+        assert cli.main([*argv, "--rotors", "corrected"]) == 0
+        assert "corrected rotors" in capsys.readouterr().err
+        assert cli.main(argv) == 0
+        assert "lumped rotors" in capsys.readouterr().err
+    assert built == [True, False]
