@@ -153,6 +153,11 @@ class Plant:
 
     # Stepping ----------------------------------------------------------------------------
 
+    @property
+    def rotor_correction(self) -> RotorMomentumCorrection | None:
+        """The rotor momentum correction (None unless ``rotor_momentum_correction``)."""
+        return self._rotor
+
     def step(self) -> None:
         """Advance one physics step: joint torques (minus friction) and active pushes are
         applied for this step, then the joint state and the IMU are refreshed."""

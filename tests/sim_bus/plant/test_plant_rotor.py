@@ -71,7 +71,7 @@ def swing_in_the_air(correction: bool) -> tuple[Plant, np.ndarray]:
     for _ in range(100):
         hip.apply_torque(20.0)
         plant.step()
-    rotor = plant._rotor
+    rotor = plant.rotor_correction
     fake = rotor.momentum_in_world if rotor is not None else _fake_momentum(plant)
     return plant, body_angular_momentum(plant) - fake
 
@@ -85,6 +85,7 @@ def _fake_momentum(plant: Plant) -> np.ndarray:
 def test_without_the_correction_the_links_carry_the_rotors_reaction() -> None:
     plant, links_only = swing_in_the_air(False)
     with plant:
+        assert plant.rotor_correction is None  # off by default
         # Bullet conserves its own (lumped) momentum: the links alone carry minus the fake one.
         assert abs(links_only[1]) > 0.5
 
@@ -104,7 +105,7 @@ def test_a_teleport_is_no_motion_to_give_back() -> None:
         q = np.array(plant.description.standing_positions())
         plant.set_configuration(np.array([0.0, 0.0, 2.0]), np.array([0.0, 0.0, 0.0, 1.0]), q,
                                 np.full(len(q), 3.0))
-        assert not np.any(plant._rotor.torque_in_world_nm)
+        assert not np.any(plant.rotor_correction.torque_in_world_nm)
         plant.set_configuration(np.array([0.0, 0.0, 2.0]), np.array([0.0, 0.0, 0.0, 1.0]), q)
         plant.step()
-        assert np.linalg.norm(plant._rotor.torque_in_world_nm) < 1e-6
+        assert np.linalg.norm(plant.rotor_correction.torque_in_world_nm) < 1e-6
