@@ -17,11 +17,11 @@ torque ``(h_fake(k) - h_fake(k - 1)) / dt``, one step late (the momentum is read
 step): the reaction the rest of the body got when the lumped inertia gained that momentum is
 given back, so the whole body moves as if the fake momentum were not there (a leg swung
 forward no longer pitches the trunk back by its rotors; a tipping body tips as fast as its
-links alone let it). On the
-pelvis the one-step-late loop converges (its gain is the rotors' share of the inertia,
-``F / (I + F) < 1``), where the same torque on each link's parent is unstable on the light
-links between two motors. Each joint's own reflected inertia stays: the joints still feel
-``N^2 J``, which is what the firmware's armature model (the real robot's) assumes.
+links alone let it). On the pelvis the one-step-late loop converges (its gain is the rotors'
+share of the inertia, ``F / (I + F) < 1``), where the same torque on each link's parent is
+unstable on the light links between two motors. Each joint's own reflected inertia stays: the
+joints still feel ``N^2 J``, which is what the firmware's armature model (the real robot's)
+assumes.
 """
 
 from __future__ import annotations

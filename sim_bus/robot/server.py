@@ -108,7 +108,8 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--terrain", choices=("flat", "bricks"), default="flat")
     parser.add_argument("--rotors", choices=("lumped", "corrected"), default="lumped",
-                        help="see ServeOptions.corrected_rotors")
+                        help="corrected: cancel the lumped rotor inertia's fake whole-body "
+                        "momentum (the plant then moves as the firmware's armature model says)")
     parser.add_argument("--duration", type=float, metavar="S", help="stop after S wall seconds")
 
 
