@@ -14,8 +14,12 @@ weight moves over, the base would follow that disagreement, a few millimetres lo
 support switch. So after each update every standing foot's anchor is pulled towards where the
 kinematics from the base put it, by ``1 - w_i / w_max`` (``w_max`` the most loaded foot's
 weight): the most loaded foot's anchor stays, a barely loaded one follows the base, and equal
-loads keep both. With no foot in contact the base is held. At the first update both soles are
-put on the ground around the configured midpoint (the world frame's definition).
+loads keep both. With no foot in contact (a landing's bounce unloads both F/T sensors for a few
+cycles while the robot moves on at walking speed) the base follows the feet that stood last,
+with their last weights: those soles are still on the ground, and holding the base instead
+moved the soles' estimates back by the distance walked (7 mm in one 25 ms bounce), which the
+next touchdown then latched into its anchor. At the first update both soles are put on the
+ground around the configured midpoint (the world frame's definition).
 
 All outputs are preallocated arrays, rewritten in place; foot rows are ``LEFT`` = 0,
 ``RIGHT`` = 1 (:mod:`firmware_py.estimation.contact`).
@@ -60,6 +64,9 @@ class LegOdometry:
         self.anchor_in_world_m = np.zeros((2, 3))
         self._sole_relative_m = np.zeros((2, 3))
         self._estimate_m = np.zeros(3)
+        # The feet that stood last and their shares of the weight (sum 1): the support while
+        # no foot is in contact. All zero before any foot has stood.
+        self._last_support = [0.0, 0.0]
         self._imu_id = model.imu_frame_id
         self._v_relative = np.zeros(model.nv)
         self._omega_in_world = np.zeros(3)
@@ -92,6 +99,7 @@ class LegOdometry:
     def reset(self) -> None:
         """Forget the anchors: the next update places the feet as at start-up."""
         self.initialised = False
+        self._last_support[0] = self._last_support[1] = 0.0
 
     def update(
         self,
@@ -179,28 +187,33 @@ class LegOdometry:
         into ``base_position_in_world_m`` and returned as Python floats [m]; ``soles`` the
         ``r_i`` (``_sole_relative_m`` as Python floats).
 
-        Feet that touched down just now have no anchor yet; with none standing, hold the base.
+        Feet that touched down just now have no anchor yet; with none standing, the feet that
+        stood last, with their last shares; before any foot has stood, the base is held.
         """
         # the flags and weights as locals: read twice per foot
         in_contact, touched_down, weights = (contacts.in_contact, contacts.touched_down,
                                              contacts.support_weight)  # fmt: skip
-        standing = (in_contact[LEFT] and not touched_down[LEFT],
-                    in_contact[RIGHT] and not touched_down[RIGHT])  # fmt: skip
-        total = 0.0
-        count = 0
-        for i in (LEFT, RIGHT):
-            if standing[i]:
-                count += 1
-                total += weights[i]
-        if count == 0:
+        last = self._last_support
+        standing_left = in_contact[LEFT] and not touched_down[LEFT]
+        standing_right = in_contact[RIGHT] and not touched_down[RIGHT]
+        if standing_left or standing_right:
+            wl = weights[LEFT] if standing_left else 0.0
+            wr = weights[RIGHT] if standing_right else 0.0
+            total = wl + wr
+            if total > 0.0:
+                last[LEFT], last[RIGHT] = wl / total, wr / total
+            else:  # equal shares when every standing foot is at the lift-off force
+                count = 2.0 if standing_left and standing_right else 1.0
+                last[LEFT] = 1.0 / count if standing_left else 0.0
+                last[RIGHT] = 1.0 / count if standing_right else 0.0
+        elif last[LEFT] == 0.0 and last[RIGHT] == 0.0:
             self._estimate_m[:] = 0.0
             return self.base_position_in_world_m.tolist()
         anchors = self.anchor_in_world_m.tolist()
         ex = ey = ez = 0.0
         for i in (LEFT, RIGHT):
-            if standing[i]:
-                # Equal weights when every standing foot is at the lift-off force.
-                w = weights[i] / total if total > 0.0 else 1.0 / count
+            w = last[i]
+            if w > 0.0:
                 a, r = anchors[i], soles[i]
                 ex += w * (a[0] - r[0])
                 ey += w * (a[1] - r[1])

@@ -121,7 +121,9 @@ def test_walks_two_steps_through_support_switches(models) -> None:
     assert np.linalg.norm(odometry.sole_in_world_m[LEFT] - left_sole) > 0.01  # it did move
 
 
-def test_double_support_weights_the_feet_by_force_and_holds_without_contact(models) -> None:
+def test_double_support_weights_the_feet_by_force_and_keeps_those_shares_without_contact(
+    models,
+) -> None:
     model, truth_model = models
     odometry = LegOdometry(model, OdometryConfig())
     truth = Truth(truth_model)
@@ -133,10 +135,64 @@ def test_double_support_weights_the_feet_by_force_and_holds_without_contact(mode
     contacts.update(325.0, 125.0)  # weights 300 : 100
     update(odometry, truth, contacts)
     assert odometry.base_position_in_world_m[0] - base[0] == pytest.approx(0.0075, abs=1e-12)
-    contacts.update(0.0, 0.0)  # in the air: the base is held
+    # In the air (a bounce): the feet that stood last, with their shares 3 : 1, still carry
+    # the base; the left knee bends, which moves the base relative to the left sole only.
+    anchors = odometry.anchor_in_world_m.copy()
+    contacts.update(0.0, 0.0)
     truth.set_joint("left_knee", 1.0)
     update(odometry, truth, contacts)
-    assert odometry.base_position_in_world_m[0] - base[0] == pytest.approx(0.0075, abs=1e-12)
+    relative = odometry.sole_in_world_m - odometry.base_position_in_world_m
+    expected = 0.75 * (anchors[LEFT] - relative[LEFT]) + 0.25 * (anchors[RIGHT] - relative[RIGHT])
+    assert np.allclose(odometry.base_position_in_world_m, expected, atol=1e-12)
+    assert np.allclose(odometry.anchor_in_world_m, anchors)  # no foot's anchor moved
+    assert abs(odometry.base_position_in_world_m[2] - base[2]) > 0.01  # the knee did lower it
+
+
+def test_the_base_is_held_in_the_air_before_any_foot_has_stood(models) -> None:
+    model, truth_model = models
+    odometry = LegOdometry(model, OdometryConfig())
+    truth = Truth(truth_model)
+    contacts = FootContacts(ContactConfig(lift_off_cycles=1))
+    update(odometry, truth, contacts)  # started in the air: the soles put on the ground
+    base = odometry.base_position_in_world_m.copy()
+    truth.set_joint("left_knee", 1.0)
+    update(odometry, truth, contacts)
+    assert np.array_equal(odometry.base_position_in_world_m, base)
+
+
+def test_a_landing_bounce_that_unloads_both_feet_keeps_the_base_on_the_stance_foot(
+    models,
+) -> None:
+    """Left stance, the right foot lands and bounces: both F/T read nothing for three cycles
+    while the body moves on over the left sole; the base follows it, so the right foot's
+    second touchdown latches its anchor where it truly is (a held base put it back by the
+    distance the body moved)."""
+    model, truth_model = models
+    odometry = LegOdometry(model, OdometryConfig())
+    truth = Truth(truth_model)
+    contacts = FootContacts(ContactConfig(lift_off_cycles=1))
+    contacts.update(220.0, 220.0)
+    update(odometry, truth, contacts)
+    truth.place_on("left", odometry.anchor_in_world_m[LEFT])
+    left_sole = truth.sole("left")
+    contacts.update(440.0, 0.0)  # right swing
+    truth.set_joint("right_hip_pitch", -0.45)
+    truth.set_joint("right_knee", 0.55)
+    truth.place_on("left", left_sole)
+    update(odometry, truth, contacts)
+    contacts.update(300.0, 140.0)  # right touchdown
+    update(odometry, truth, contacts)
+    for pitch in (-0.05, -0.1, -0.15):  # the bounce: the body leans on over the left ankle
+        contacts.update(0.0, 0.0)
+        truth.set_joint("left_ankle_pitch", pitch)
+        truth.place_on("left", left_sole)
+        update(odometry, truth, contacts)
+        assert np.allclose(odometry.base_position_in_world_m, truth.base, atol=1e-12)
+    contacts.update(300.0, 140.0)
+    update(odometry, truth, contacts)
+    assert contacts.touched_down[LEFT] and contacts.touched_down[RIGHT]
+    assert np.allclose(odometry.anchor_in_world_m[RIGHT], truth.sole("right"), atol=1e-12)
+    assert np.allclose(odometry.anchor_in_world_m[LEFT], left_sole, atol=1e-12)
 
 
 def test_relative_rates_are_the_kinematic_derivatives(models) -> None:
