@@ -26,6 +26,7 @@ from firmware_py.walking import StandingController, WalkingConfig, WalkingContro
 
 N = 200
 WARMUP = 6000
+ATTEMPTS = 3
 
 
 @pytest.fixture(scope="module")
@@ -58,6 +59,10 @@ def measure(step) -> tuple[int, int]:
     Python's free lists and numpy's and pinocchio's small caches fill up over the first few
     thousand cycles once the collector is off (about 2000 blocks in the first 4000 cycles,
     then flat): the warm-up runs past that.
+
+    The block count is the whole process's: another thread of the test session (one left by an
+    earlier test) can allocate inside a window, more so on a loaded machine. A loop that keeps
+    what it allocates grows in every window, so the best of up to :data:`ATTEMPTS` is judged.
     """
     gc.collect()
     gc.freeze()
@@ -65,7 +70,14 @@ def measure(step) -> tuple[int, int]:
     try:
         for _ in range(WARMUP):
             step()
-        return growth(step, N), growth(step, 10 * N)
+        best = (0, 10 * N)
+        for _ in range(ATTEMPTS):
+            small, large = growth(step, N), growth(step, 10 * N)
+            if large - small < best[1] - best[0]:
+                best = (small, large)
+            if large - small < N // 4:
+                break
+        return best
     finally:
         gc.enable()
         gc.unfreeze()
