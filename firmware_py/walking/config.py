@@ -85,6 +85,14 @@ class SwingConfig:
         measured_pelvis: False: the swing leg's IK uses the upright reference pelvis all the
             way (the leg posture in the joint space, insensitive to a biased attitude
             estimate; the whole-stack walk, whose pelvis attitude is the estimator's).
+        measured_heading: with ``measured_pelvis`` False, the swing leg's IK still turns the
+            reference pelvis to the measured heading (its rotation about the vertical alone),
+            blended in over ``measured_pelvis_phase``, so the sole lands on its brick and
+            square to the world however the body has turned; the stance legs, holding the
+            upright pelvis over that sole, then turn the body back. Without it the swing
+            legs' yaw reactions turn the walk by 1-2 deg in 11 steps and the feet land 3-9 mm
+            inward of their bricks. The heading carries none of the roll and pitch estimate's
+            few tenths of a degree of bias (a few mm at the sole).
         junction_fraction: where in the remaining time the two cubic pieces of the time law
             meet [-]: short first piece that blends the acceleration, then the long one.
     """
@@ -96,6 +104,7 @@ class SwingConfig:
     junction_fraction: float = 0.1
     measured_pelvis_phase: float = 0.4
     measured_pelvis: bool = True
+    measured_heading: bool = True
 
 
 @dataclass(frozen=True, slots=True)

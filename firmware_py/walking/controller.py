@@ -11,7 +11,8 @@ Every 5 ms cycle, on the planner's schedule (shared with :class:`WalkingPlanner`
    reference, and the pelvis placed under it (:class:`~firmware_py.walking.com.PelvisPlacement`);
 4. the analytic leg IK (:class:`~firmware_py.walking.ik.LegIk`): stance legs from the reference
    pelvis (upright), the swing leg from the measured pelvis pose (blended in over the first part
-   of the swing) so the sole reaches its brick whatever the trunk does; reference rates by
+   of the swing; or the reference pose turned to the measured heading) so the sole reaches its
+   brick whatever the trunk does; reference rates by
    differences (:class:`~firmware_py.walking.differences.ReferenceDifferentiator`);
 5. dynamics feed-forward at the measured posture, with the pelvis accelerating as the CoM
    reference less the CoM offset's own acceleration (the swing leg moving under the pelvis), its
@@ -39,7 +40,11 @@ from firmware_py.walking.dynamics import DynamicsFeedforward
 from firmware_py.walking.feet import FeetTargets
 from firmware_py.walking.ik import LegGeometry, LegIk
 from firmware_py.walking.joint import JointLoop
-from firmware_py.walking.kinematics import MeasuredKinematics, blend_pelvis_pose
+from firmware_py.walking.kinematics import (
+    MeasuredKinematics,
+    blend_pelvis_pose,
+    heading_quaternion,
+)
 from firmware_py.walking.measured import MeasuredState
 from firmware_py.walking.planner import WalkingPlanner
 from firmware_py.walking.standing import StandingController
@@ -87,6 +92,7 @@ class WalkingController:
         self.pelvis_acceleration = np.zeros(3)
         self._pelvis_swing_m = np.zeros(3)
         self._rotation_swing = np.eye(3)
+        self._heading_xyzw = np.array([0.0, 0.0, 0.0, 1.0])
         self._upright = np.eye(3)
         self._soles_measured_m = np.zeros((2, 3))
         self._leg_q = np.zeros(6)
@@ -132,7 +138,7 @@ class WalkingController:
         self.kinematics.pelvis_in_world(joints.position_rad, m.quaternion_xyzw,
                                         est.com_position_in_world_m, self.pelvis_measured_m)
         swinging = schedule.swing_side if phase.kind is PhaseKind.SINGLE else -1
-        self._leg_references(soles, swinging)
+        self.leg_references(soles, swinging)
         self._rates(changed, dt_s)
         support = BOTH_FEET if phase.kind is not PhaseKind.SINGLE else schedule.stance_side
         self.dynamics.set_state(self.pelvis_measured_m, joints.position_rad,
@@ -171,17 +177,25 @@ class WalkingController:
             self.feet.latch(self._soles_measured_m, (self.feet.swing_side,))
         self.feet.update_region(schedule)
 
-    def _leg_references(self, soles: np.ndarray, swinging: int) -> None:
+    def leg_references(self, soles: np.ndarray, swinging: int) -> None:
         """Joint references of both legs; then the CoM offset of that reference posture."""
         ref = self.position_ref_rad
         for side in (0, 1):
             if side == swinging:
                 swing = self.config.swing
                 u = min(self.feet.swing_phase / swing.measured_pelvis_phase, 1.0)
-                u = u if swing.measured_pelvis else 0.0
-                blend_pelvis_pose(u * u * (3.0 - 2.0 * u), self.pelvis_position_m,
-                                  self.pelvis_measured_m, self.measured.quaternion_xyzw,
-                                  self._pelvis_swing_m, self._rotation_swing)
+                weight = u * u * (3.0 - 2.0 * u)
+                if swing.measured_pelvis:
+                    blend_pelvis_pose(weight, self.pelvis_position_m, self.pelvis_measured_m,
+                                      self.measured.quaternion_xyzw, self._pelvis_swing_m,
+                                      self._rotation_swing)
+                else:
+                    # The reference position, turned to the measured heading (or upright).
+                    heading_quaternion(self.measured.quaternion_xyzw, self._heading_xyzw)
+                    blend_pelvis_pose(weight if swing.measured_heading else 0.0,
+                                      self.pelvis_position_m, self.pelvis_position_m,
+                                      self._heading_xyzw, self._pelvis_swing_m,
+                                      self._rotation_swing)
                 pelvis, rotation = self._pelvis_swing_m, self._rotation_swing
             else:
                 pelvis, rotation = self.pelvis_position_m, self._upright

@@ -4,10 +4,13 @@ The estimator gives the whole-body CoM in world; the model's kinematics of the m
 (pelvis attitude from the IMU) give every frame relative to that CoM. So the pelvis origin is
 ``com_estimate - (com - pelvis)_model`` and a sole ``com_estimate + (sole - com)_model``: the
 same world frame as the CoM estimate and the footholds, with no base position needed.
-Also the pelvis pose the swing leg's IK uses, blended from the reference to the measured one.
+Also the pelvis pose the swing leg's IK uses, blended from the reference to the measured one (or
+to the measured heading alone).
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import pinocchio as pin
@@ -67,3 +70,16 @@ def blend_pelvis_pose(weight: float, reference_m: np.ndarray, measured_m: np.nda
     w = 1.0 - weight + weight * measured_xyzw[3]
     n = (x * x + y * y + z * z + w * w) ** 0.5
     rotation_from_quaternion(w / n, x / n, y / n, z / n, rotation_out)
+
+
+def heading_quaternion(xyzw: np.ndarray, out: np.ndarray) -> np.ndarray:
+    """The heading of attitude ``xyzw``: the rotation about the world vertical alone (the yaw
+    of a z-y-x decomposition), as a quaternion ``(0, 0, sin(psi / 2), cos(psi / 2))`` with
+    ``w >= 0``, into ``out``. It holds none of the attitude's roll and pitch."""
+    x, y, z, w = float(xyzw[0]), float(xyzw[1]), float(xyzw[2]), float(xyzw[3])
+    half = 0.5 * math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    out[0] = 0.0
+    out[1] = 0.0
+    out[2] = math.sin(half)
+    out[3] = math.cos(half)
+    return out
