@@ -1,12 +1,13 @@
 """The whole-stack must-shows of the paper's experiment (slow): 11 steps of 0.15 m on the bricks
 through the buses, the CAN sensors, the runtime and the state estimator, every step landing on
-its brick (sole centre within 2 cm of the brick's), no fall, in both timing modes; a 100 N push
-forward at mid single support of step 3 survived with optimized timing by a shorter step, a
-backward pull by a longer one.
+its brick (sole centre within 2 cm of the brick's), no fall, in both timing modes, and no
+landing that throws the robot off its feet for more than a cycle per step on average; a 100 N
+push forward at mid single support of step 3 survived with optimized timing by a shorter step,
+a backward pull by a longer one.
 
-On seeds 0-4 (the walk's default configuration, `tools.sim_walk.stages`): both timing modes walk
-all 11 steps on every seed; landings are within 2 cm on 4 of 5 seeds in each mode (optimized
-seed 2: 21 mm, fixed seed 4: 26 mm, on the last steps). These tests run seed 0.
+On seeds 0-4 (the walk's default configuration, `tools.sim_walk.stages`), December 2026: both
+timing modes walk all 11 steps on every seed, every landing within 14.1 mm of its brick, 1-11
+unloaded cycles a walk (14-31 with the press at 0.2 m/s from 5 mm). These tests run seed 0.
 """
 
 from __future__ import annotations
@@ -21,6 +22,8 @@ from tools.sim_walk.config import SimWalkConfig
 from tools.sim_walk.run import run_sim_walk
 
 LANDING_TOLERANCE_M = 0.02
+#: Cycles of the walk with the feet carrying under a third of the weight: one per landing.
+MAX_UNLOADED_CYCLES = 11
 
 
 def walk(timing: Timing, *pushes: Push):
@@ -36,6 +39,7 @@ def test_eleven_steps_on_the_bricks_through_the_whole_stack(timing: Timing) -> N
     assert not r.fell, r.fall_reason
     assert r.steps_taken == 11 and len(r.landing_errors_m) == 11
     assert r.max_landing_error_m < LANDING_TOLERANCE_M
+    assert r.unloaded_cycles <= MAX_UNLOADED_CYCLES
 
 
 @pytest.mark.slow

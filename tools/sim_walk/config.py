@@ -49,6 +49,9 @@ class SimWalkConfig:
             height above the support [-] (also: trunk tilt past ``fall_tilt_deg``, or any link
             but a sole touching the terrain).
         fall_tilt_deg: see above [deg].
+        unloaded_force_fraction: a walking cycle counts as unloaded when the ground carries
+            less than this fraction of the robot's weight on its feet (plant truth, the last
+            physics step of the cycle): a landing that throws the robot up [-].
         sim: the simulated robot (terrain is always the walk's bricks).
         brick_height_m: height of the bricks [m].
         telemetry: capture every telemetry record (for the MCAP file and the plots).
@@ -65,6 +68,7 @@ class SimWalkConfig:
     landing_check_delay_s: float = 0.1
     fall_height_fraction: float = 0.6
     fall_tilt_deg: float = 45.0
+    unloaded_force_fraction: float = 1.0 / 3.0
     sim: RobotSimConfig = field(
         default_factory=lambda: RobotSimConfig(initial_joint_noise_rad=INITIAL_JOINT_NOISE_RAD,
                                                hold_base="always")

@@ -12,6 +12,8 @@ After each cycle of the walk (:meth:`Referee.after_cycle`) it
   horizontal distance from its foothold (brick) centre, from the plant;
 - notes every push the estimator detected (its ``push_count`` went up): when, and how large
   the DCM error was;
+- counts the unloaded cycles: the ground carrying less than ``unloaded_force_fraction`` of
+  the robot's weight on its feet (the plant's truth), a landing's bounce;
 - calls a fall (the plant's truth): pelvis lower than ``fall_height_fraction`` of the LIP
   height above the support, trunk tilt past ``fall_tilt_deg``, or any link but a foot touching
   the terrain;
@@ -24,7 +26,7 @@ import math
 
 from firmware_py.lip.reference import PhaseKind
 from firmware_py.runtime.state import RobotState
-from sim_bus.plant import Plant
+from sim_bus.plant import ContactPoint, Plant
 from sim_bus.plant.frames import rotation_from_quaternion
 from tools.sim_walk.config import SimWalkConfig
 from tools.sim_walk.stages import WalkingStages
@@ -66,6 +68,9 @@ class Referee:
         self._push_count = state.estimate.push_count
         self.fall_reason = ""
         self.fall_time_s: float | None = None
+        lip = config.walking.lip
+        self.unloaded_below_n = config.unloaded_force_fraction * lip.mass_kg * lip.gravity_mps2
+        self.unloaded_cycles = 0
 
     def rms_cop_error_m(self, kind: str = "measured") -> float:
         """The RMS CoP error so far [m] (``measured``, ``truth`` or ``command``)."""
@@ -96,7 +101,12 @@ class Referee:
             self.detections_s.append(estimate.push_last_time_ns * 1e-9)
             self.detection_sizes_m.append(float(estimate.push_last_size_m))
         self._landings(now_s)
-        reason = self._fall()
+        contacts = self.plant.contacts()
+        if phase.kind is not PhaseKind.REST and schedule.started \
+                and cycle_s >= schedule.walk_start_s - 1e-9:
+            carried = sum(c.normal_force_n for c in contacts if c.link in self.foot_links)
+            self.unloaded_cycles += int(carried < self.unloaded_below_n)
+        reason = self._fall(contacts)
         if reason:
             self.fall_reason, self.fall_time_s = reason, now_s
             return reason
@@ -121,14 +131,14 @@ class Referee:
             sole, _ = self.plant.link_pose_in_world(self.sole_frames[side])
             self.landing_errors_m.append(math.hypot(sole[0] - target[0], sole[1] - target[1]))
 
-    def _fall(self) -> str:
+    def _fall(self, contacts: list[ContactPoint]) -> str:
         position, quaternion = self.plant.base_pose()
         z_c = self.config.walking.lip.com_height_m
         if position[2] - self.support_height_m < self.config.fall_height_fraction * z_c:
             return f"pelvis below {self.config.fall_height_fraction:g} z_c"
         if rotation_from_quaternion(quaternion)[2, 2] < self.cos_fall_tilt:
             return f"trunk tilt beyond {self.config.fall_tilt_deg:g} deg"
-        for contact in self.plant.contacts():
+        for contact in contacts:
             if contact.link not in self.foot_links:
                 return f"contact of {contact.link}"
         return ""

@@ -37,6 +37,7 @@ class WalkResult:
     survived: bool
     landing_errors_m: tuple[float, ...]
     max_landing_error_m: float
+    unloaded_cycles: int
     step_durations_s: tuple[float, ...]
     touchdown_times_s: tuple[float, ...]
     early_touchdowns: int
@@ -69,6 +70,7 @@ class WalkResult:
     wire_time_per_cycle_max_us: float
     wire_time_per_cycle_median_us: float
     sensor_problems: str
+    unloaded_force_fraction: float = 1.0 / 3.0
     rms_cop_error_definition: str = RMS_COP_DEFINITION
 
     def as_json(self) -> dict[str, object]:
@@ -89,7 +91,9 @@ class WalkResult:
             + ("" if self.rotors == "lumped" else f"; {self.rotors} rotors"),
             f"  steps taken: {self.steps_taken}/{self.steps_planned}   fell: {fell}",
             f"  landing error (sole centre to brick centre): max "
-            f"{self.max_landing_error_m * 1e3:.1f} mm over {len(self.landing_errors_m)} steps",
+            f"{self.max_landing_error_m * 1e3:.1f} mm over {len(self.landing_errors_m)} steps; "
+            f"landing bounces: {self.unloaded_cycles} cycles with the feet carrying under "
+            f"{self.unloaded_force_fraction:.2f} of the weight",
             "  single-support durations [s]: "
             + " ".join(f"{d:.3f}" for d in self.step_durations_s),
             f"  RMS CoP error: {self.rms_cop_error_m:.4f} m (measured CoP vs the plan's nominal "
@@ -164,6 +168,8 @@ def make_result(config: SimWalkConfig, glue: WalkGlue, summary: RunSummary,
         survived=not fell and steps == config.walking.gait.step_count,
         landing_errors_m=tuple(referee.landing_errors_m) if referee is not None else (),
         max_landing_error_m=max(referee.landing_errors_m, default=0.0) if referee else 0.0,
+        unloaded_cycles=referee.unloaded_cycles if referee is not None else 0,
+        unloaded_force_fraction=config.unloaded_force_fraction,
         step_durations_s=tuple(schedule.step_durations_s), touchdown_times_s=since,
         early_touchdowns=schedule.early_touchdowns, late_touchdowns=schedule.late_touchdowns,
         rms_cop_error_m=referee.rms_cop_error_m("measured") if referee else math.nan,
