@@ -84,8 +84,9 @@ class Referee:
         schedule, controller = stages.planner.schedule, stages.controller
         estimate = self.state.estimate
         phase = schedule.phase
-        if schedule.started and cycle_s >= schedule.walk_start_s - 1e-9 \
-                and phase.kind is not PhaseKind.REST:
+        walking = schedule.started and cycle_s >= schedule.walk_start_s - 1e-9 \
+            and phase.kind is not PhaseKind.REST
+        if walking:
             nx, ny = controller.cop_nominal_in_world
             self._add("measured", float(estimate.cop_measured_in_world_m[0]) - nx,
                       float(estimate.cop_measured_in_world_m[1]) - ny)
@@ -102,8 +103,7 @@ class Referee:
             self.detection_sizes_m.append(float(estimate.push_last_size_m))
         self._landings(now_s)
         contacts = self.plant.contacts()
-        if phase.kind is not PhaseKind.REST and schedule.started \
-                and cycle_s >= schedule.walk_start_s - 1e-9:
+        if walking:
             carried = sum(c.normal_force_n for c in contacts if c.link in self.foot_links)
             self.unloaded_cycles += int(carried < self.unloaded_below_n)
         reason = self._fall(contacts)

@@ -38,6 +38,7 @@ class WalkResult:
     landing_errors_m: tuple[float, ...]
     max_landing_error_m: float
     unloaded_cycles: int
+    unloaded_force_fraction: float
     step_durations_s: tuple[float, ...]
     touchdown_times_s: tuple[float, ...]
     early_touchdowns: int
@@ -70,7 +71,6 @@ class WalkResult:
     wire_time_per_cycle_max_us: float
     wire_time_per_cycle_median_us: float
     sensor_problems: str
-    unloaded_force_fraction: float = 1.0 / 3.0
     rms_cop_error_definition: str = RMS_COP_DEFINITION
 
     def as_json(self) -> dict[str, object]:
