@@ -4,7 +4,8 @@ Single support keeps a :class:`StepPlan`: the planned touchdown time and the DCM
 then. Fixed timing keeps the nominal plan (touchdown after ``T_ss``, the reference
 end-of-single-support DCM ``xi_T*``). Optimized timing replaces it at every DCM update by the
 eq. 7 solution for the measured DCM: touchdown ``now + tau``, target ``xi_T`` (the solver's
-``dcm_end``). Between updates both track the plan with eq. 5, the constant CoP that brings the
+``dcm_end``, brought into the DCM tolerance box around ``xi_T*`` when the problem was
+infeasible). Between updates both track the plan with eq. 5, the constant CoP that brings the
 measured DCM to the target in the time left, clamped to the stance CoP box; right after an
 update that CoP is the solver's ``u``. Double support tracks the blended reference with eq. 5
 about it (:func:`~firmware_py.lip.tracking.error_feedback_cop`), aiming at the end of the next
@@ -86,7 +87,14 @@ def step_timing_problem(
 def optimized_step_plan(
     problem: StepTimingProblem, solution: StepTimingSolution, now_s: float, dt: float
 ) -> StepPlan | None:
-    """The plan from a solution, its touchdown rounded to the control grid; None if unusable."""
+    """The plan from a solution, its touchdown rounded to the control grid; None if unusable.
+
+    The target is the solution's ``dcm_end`` clamped per axis into the tolerance box
+    ``dcm_target +- dcm_tolerance``: a feasible solution ends inside it (no change), an
+    infeasible one's ``dcm_end`` is only the least bad miss the solver could predict, and eq. 5
+    aiming at it would ease the CoP off the support's edge as soon as the DCM does a little
+    better than predicted. Aimed at the box, the CoP stays at the edge until the DCM is back.
+    """
     tau = solution.remaining_time
     low, high = problem.remaining_time_bounds
     if not (math.isfinite(tau) and all(math.isfinite(v) for v in solution.dcm_end)):
@@ -94,7 +102,14 @@ def optimized_step_plan(
     if tau < low - 1e-9 or tau > high + 1e-9:
         return None
     ticks = max(round(tau / dt), 1)
-    return StepPlan(now_s + ticks * dt, solution.dcm_end, str(solution.status))
+    return StepPlan(now_s + ticks * dt, into_tolerance(problem, solution.dcm_end),
+                    str(solution.status))
+
+
+def into_tolerance(problem: StepTimingProblem, dcm_end: Vec2) -> Vec2:
+    """``dcm_end`` [m] clamped per axis into ``problem.dcm_target +- problem.dcm_tolerance``."""
+    (tx, ty), (ex, ey) = problem.dcm_target, problem.dcm_tolerance
+    return (min(max(dcm_end[0], tx - ex), tx + ex), min(max(dcm_end[1], ty - ey), ty + ey))
 
 
 def cop_command(
