@@ -28,6 +28,7 @@ from firmware_py.lip.reference import PhaseKind
 from firmware_py.runtime.state import RobotState
 from sim_bus.plant import ContactPoint, Plant
 from sim_bus.plant.frames import rotation_from_quaternion
+from sim_bus.plant.sensing import center_of_pressure
 from tools.sim_walk.config import SimWalkConfig
 from tools.sim_walk.stages import WalkingStages
 
@@ -54,7 +55,7 @@ class Referee:
         self.state = state
         d = plant.description
         self.sole_frames = {foot.side: foot.sole_frame for foot in d.feet}
-        self.foot_links = {foot.link for foot in d.feet}
+        self.foot_links = tuple(foot.link for foot in d.feet)
         self.support_height_m = plant.terrain.start_support_height_m
         self.cos_fall_tilt = math.cos(math.radians(config.fall_tilt_deg))
         self.sums = {"measured": 0.0, "truth": 0.0, "command": 0.0}
@@ -86,6 +87,7 @@ class Referee:
         phase = schedule.phase
         walking = schedule.started and cycle_s >= schedule.walk_start_s - 1e-9 \
             and phase.kind is not PhaseKind.REST
+        contacts = self.plant.contacts()  # once a cycle: the CoP, the load and the fall
         if walking:
             nx, ny = controller.cop_nominal_in_world
             self._add("measured", float(estimate.cop_measured_in_world_m[0]) - nx,
@@ -93,7 +95,7 @@ class Referee:
             cx, cy = controller.cop_command_in_world
             self._add("command", cx - nx, cy - ny)
             self.cop_cycles += 1
-            truth = self.plant.contact_cop_in_world()
+            truth = center_of_pressure(contacts, self.foot_links)
             if truth is not None:
                 self._add("truth", float(truth[0]) - nx, float(truth[1]) - ny)
                 self.truth_cycles += 1
@@ -102,7 +104,6 @@ class Referee:
             self.detections_s.append(estimate.push_last_time_ns * 1e-9)
             self.detection_sizes_m.append(float(estimate.push_last_size_m))
         self._landings(now_s)
-        contacts = self.plant.contacts()
         if walking:
             carried = sum(c.normal_force_n for c in contacts if c.link in self.foot_links)
             self.unloaded_cycles += int(carried < self.unloaded_below_n)
