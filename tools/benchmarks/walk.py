@@ -110,10 +110,15 @@ def measure_allocation(config: SimWalkConfig, n: int) -> WalkProbe:
 
 
 def bench_walk(duration_s: float | None, allocation_cycles: int, timing: str = "optimized",
-               seed: int = 0) -> dict[str, object]:
-    """Run the benchmark walk; the figures (JSON-ready, keys with units)."""
+               seed: int = 0, rotors: str = "lumped") -> dict[str, object]:
+    """Run the benchmark walk; the figures (JSON-ready, keys with units). ``rotors``: the
+    plant ``--rotors`` names (``lumped`` or ``corrected``)."""
+    if rotors not in ("lumped", "corrected"):
+        raise ValueError(f"rotors {rotors!r}: must be 'lumped' or 'corrected'")
     config = SimWalkConfig(seed=seed, telemetry=False, stop_after_s=duration_s)
     config = config.with_timing(Timing(timing))
+    if rotors == "corrected":
+        config = config.with_corrected_rotors()
     probe = WalkProbe(allocation_cycles)
     wall = time.perf_counter()
     walk = run_sim_walk(config, on_cycle=probe)
@@ -126,6 +131,7 @@ def bench_walk(duration_s: float | None, allocation_cycles: int, timing: str = "
     return {
         "timing": timing,
         "seed": seed,
+        "rotors": config.rotors,
         "sim_time_s": r.sim_time_s,
         "wall_time_s": wall,
         "realtime_factor": realtime,
@@ -168,7 +174,8 @@ def format_report(f: dict[str, object]) -> str:
               f"{h[1]} over 10 N ({'zero growth' if f['zero_growth'] else 'GROWS'}); whole "
               f"process incl. the simulator {g[0]} / {g[1]}")
     return "\n".join([
-        f"strider bench walk ({f['timing']} timing, seed {f['seed']}; the whole stack in "
+        f"strider bench walk ({f['timing']} timing, seed {f['seed']}, {f['rotors']} rotors; "
+        f"the whole stack in "
         f"lockstep in one process): {f['steps_taken']} steps, "
         f"{'fell' if f['fell'] else 'no fall'}",
         f"  real-time factor: {f['realtime_factor']:.2f}x ({f['sim_time_s']:.2f} s simulated "

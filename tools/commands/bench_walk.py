@@ -6,6 +6,8 @@ import argparse
 import json
 import sys
 
+from tools.commands.sim_walk import add_rotors_argument
+
 NAME = ("bench", "walk")
 HELP = (
     "the whole stack walking in lockstep: simulated seconds per wall second (goal >= 3x), the "
@@ -22,6 +24,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--allocation-cycles", type=int, default=20, metavar="N",
                         help="allocation growth over N and 10 N walking cycles (default 20)")
     parser.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
+    add_rotors_argument(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -34,7 +37,8 @@ def run(args: argparse.Namespace) -> int:
     if args.allocation_cycles < 1:
         raise CliError("--allocation-cycles: must be >= 1")
     with c_stdout_to_stderr():
-        figures = bench_walk(args.duration, args.allocation_cycles, args.timing, args.seed)
+        figures = bench_walk(args.duration, args.allocation_cycles, args.timing, args.seed,
+                             args.rotors)
     print(format_report(figures), file=sys.stderr if args.json else sys.stdout)
     if args.json:
         print(json.dumps(figures))
