@@ -102,7 +102,10 @@ class WalkingController:
         self.cop_command_in_world = (0.0, 0.0)
         self.cop_nominal_in_world = (0.0, 0.0)
         self.cop_corrections = 0
+        #: Leg-cycles whose sole target was out of the leg's reach (the IK clamped the
+        #: hip-ankle distance), and those of them on the swing leg.
         self.ik_clamped = 0
+        self.ik_clamped_swing = 0
 
     @property
     def swing_phase(self) -> float:
@@ -202,6 +205,7 @@ class WalkingController:
             clamped = self.leg_ik[side].solve(pelvis, rotation, soles[side], self._upright,
                                               self._leg_q)
             self.ik_clamped += int(clamped)
+            self.ik_clamped_swing += int(clamped and side == swinging)
             ref[self.leg_index[side]] = self._leg_q
         self.pelvis.update_offset(self.pelvis_position_m, UPRIGHT_XYZW, ref)
 

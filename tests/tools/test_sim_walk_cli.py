@@ -16,6 +16,7 @@ from tools.sim_walk.run import run_sim_walk
 
 KEYS = (
     "timing", "seed", "rotors", "steps_planned", "steps_taken", "fell", "fall_reason", "survived",
+    "ik_out_of_reach_cycles", "ik_out_of_reach_swing_cycles",
     "landing_errors_m", "max_landing_error_m", "step_durations_s", "rms_cop_error_m",
     "rms_cop_error_truth_m", "rms_cop_command_error_m", "rms_cop_error_definition", "pushes",
     "push_onsets_s", "push_detections", "push_detection_latencies_s", "controller_median_us",
@@ -42,6 +43,8 @@ def test_sim_walk_json_and_out_dir_and_strider_plot_reads_the_recording(
     assert summary["final_state"] == "OFF" and summary["bus_errors"] == 0
     assert summary["wire_time_per_cycle_max_us"] < 5000.0
     assert "strider sim walk: optimized timing" in captured.err
+    assert (f"leg IK out of reach: {summary['ik_out_of_reach_cycles']} leg-cycles "
+            f"({summary['ik_out_of_reach_swing_cycles']} on the swing leg") in captured.err
     for name in ("walk.mcap", "summary.json", *FIGURES):
         assert (out / name).stat().st_size > 0, name
     assert json.loads((out / "summary.json").read_text())["steps_taken"] == summary["steps_taken"]

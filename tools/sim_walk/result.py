@@ -39,6 +39,8 @@ class WalkResult:
     max_landing_error_m: float
     unloaded_cycles: int
     unloaded_force_fraction: float
+    ik_out_of_reach_cycles: int
+    ik_out_of_reach_swing_cycles: int
     step_durations_s: tuple[float, ...]
     touchdown_times_s: tuple[float, ...]
     early_touchdowns: int
@@ -94,6 +96,9 @@ class WalkResult:
             f"{self.max_landing_error_m * 1e3:.1f} mm over {len(self.landing_errors_m)} steps; "
             f"landing bounces: {self.unloaded_cycles} cycles with the feet carrying under "
             f"{self.unloaded_force_fraction:.2f} of the weight",
+            f"  leg IK out of reach: {self.ik_out_of_reach_cycles} leg-cycles "
+            f"({self.ik_out_of_reach_swing_cycles} on the swing leg; the hip-ankle distance "
+            "clamped, the knee at its least bend)",
             "  single-support durations [s]: "
             + " ".join(f"{d:.3f}" for d in self.step_durations_s),
             f"  RMS CoP error: {self.rms_cop_error_m:.4f} m (measured CoP vs the plan's nominal "
@@ -170,6 +175,8 @@ def make_result(config: SimWalkConfig, glue: WalkGlue, summary: RunSummary,
         max_landing_error_m=max(referee.landing_errors_m, default=0.0) if referee else 0.0,
         unloaded_cycles=referee.unloaded_cycles if referee is not None else 0,
         unloaded_force_fraction=config.unloaded_force_fraction,
+        ik_out_of_reach_cycles=stages.controller.ik_clamped,
+        ik_out_of_reach_swing_cycles=stages.controller.ik_clamped_swing,
         step_durations_s=tuple(schedule.step_durations_s), touchdown_times_s=since,
         early_touchdowns=schedule.early_touchdowns, late_touchdowns=schedule.late_touchdowns,
         rms_cop_error_m=referee.rms_cop_error_m("measured") if referee else math.nan,

@@ -135,3 +135,20 @@ def test_the_walking_controller_bends_the_knee_at_least_knee_min(model: RobotMod
         ik.solve(np.array([0.0, 0.0, 0.76]), np.eye(3), np.array([0.0, -0.08, 0.0]), np.eye(3),
                  out)
         assert out[3] == pytest.approx(0.3)
+
+
+def test_the_controller_counts_the_legs_out_of_reach_and_those_swinging(model: RobotModel) -> None:
+    """``ik_clamped`` counts every leg-cycle whose sole target was out of reach,
+    ``ik_clamped_swing`` those of the swing leg (the walk's summary reports both)."""
+    controller = WalkingController(WalkingPlanner(WalkingConfig()), model)
+    controller.pelvis_position_m[:] = (0.0, 0.0, 0.70)
+    reachable = np.array([[0.0, -0.09, 0.0], [0.0, 0.09, 0.0]])
+    far = np.array([0.40, 0.09, 0.0])  # 0.4 m ahead of the left hip: beyond the leg's reach
+    controller.leg_references(reachable, 1)
+    assert (controller.ik_clamped, controller.ik_clamped_swing) == (0, 0)
+    controller.leg_references(np.array([reachable[0], far]), 1)  # the left leg swinging
+    assert (controller.ik_clamped, controller.ik_clamped_swing) == (1, 1)
+    controller.leg_references(np.array([reachable[0], far]), 0)  # the left leg supporting
+    assert (controller.ik_clamped, controller.ik_clamped_swing) == (2, 1)
+    controller.leg_references(np.array([reachable[0], far]), -1)  # double support
+    assert (controller.ik_clamped, controller.ik_clamped_swing) == (3, 1)
