@@ -30,6 +30,7 @@ from sim_bus.plant.sensing import (
     contact_points,
     foot_on_leg_wrench_floats,
 )
+from sim_bus.plant.stdio import c_stdout_silenced
 from sim_bus.plant.terrain import Terrain, flat_ground
 from sim_bus.plant.world import (
     build_terrain,
@@ -77,7 +78,8 @@ class Plant:
         self.config = config if config is not None else PlantConfig()
         self.terrain = terrain if terrain is not None else flat_ground()
         self._urdf_text = urdf_from_description(self.description)
-        self.client = BulletClient(connection_mode=pybullet.DIRECT)
+        with c_stdout_silenced():  # the connect's "argv[0]=" line
+            self.client = BulletClient(connection_mode=pybullet.DIRECT)
         self.joint_arrays = JointArrays(self.description.joint_names)
         for i, joint in enumerate(self.description.actuated_joints):
             assert joint.motor is not None

@@ -1,26 +1,20 @@
 """Keeping stdout machine-readable while PyBullet is in use.
 
-PyBullet's C code prints ``argv[0]=`` to file descriptor 1 on every connect, past
-``sys.stdout``. Commands whose stdout is data (endpoint lines, one ``--json`` object) build
-their plants inside :func:`c_stdout_to_stderr`.
+PyBullet's C code prints to file descriptor 1, past ``sys.stdout`` (the plant silences its
+connect's ``argv[0]=``, :mod:`sim_bus.plant.stdio`). Commands whose stdout is data (endpoint
+lines, one ``--json`` object) build their plants inside :func:`c_stdout_to_stderr`.
 """
 
 from __future__ import annotations
 
 import contextlib
-import os
-import sys
 from collections.abc import Iterator
+
+from sim_bus.plant.stdio import c_stdout_redirected
 
 
 @contextlib.contextmanager
 def c_stdout_to_stderr() -> Iterator[None]:
     """Point file descriptor 1 at 2 meanwhile (Python's ``sys.stdout`` is flushed first)."""
-    sys.stdout.flush()
-    saved = os.dup(1)
-    try:
-        os.dup2(2, 1)
+    with c_stdout_redirected(2):
         yield
-    finally:
-        os.dup2(saved, 1)
-        os.close(saved)
