@@ -28,6 +28,7 @@ from dataclasses import replace
 
 from firmware_py.lipsim.config import Timing
 from tools.sim_walk.config import SimWalkConfig
+from tools.sim_walk.config_file import with_config_file
 from tools.sim_walk.glue import WalkGlue
 from tools.sim_walk.run import run_sim_walk
 
@@ -110,15 +111,18 @@ def measure_allocation(config: SimWalkConfig, n: int) -> WalkProbe:
 
 
 def bench_walk(duration_s: float | None, allocation_cycles: int, timing: str = "optimized",
-               seed: int = 0, rotors: str = "lumped") -> dict[str, object]:
+               seed: int = 0, rotors: str = "lumped",
+               config_file: str | None = None) -> dict[str, object]:
     """Run the benchmark walk; the figures (JSON-ready, keys with units). ``rotors``: the
-    plant ``--rotors`` names (``lumped`` or ``corrected``)."""
+    plant ``--rotors`` names (``lumped`` or ``corrected``); ``config_file``: TOML overrides
+    (:mod:`tools.sim_walk.config_file`)."""
     if rotors not in ("lumped", "corrected"):
         raise ValueError(f"rotors {rotors!r}: must be 'lumped' or 'corrected'")
     config = SimWalkConfig(seed=seed, telemetry=False, stop_after_s=duration_s)
     config = config.with_timing(Timing(timing))
     if rotors == "corrected":
         config = config.with_corrected_rotors()
+    config = with_config_file(config, config_file)
     probe = WalkProbe(allocation_cycles)
     wall = time.perf_counter()
     walk = run_sim_walk(config, on_cycle=probe)
@@ -132,6 +136,7 @@ def bench_walk(duration_s: float | None, allocation_cycles: int, timing: str = "
         "timing": timing,
         "seed": seed,
         "rotors": config.rotors,
+        "config_file": config_file,
         "sim_time_s": r.sim_time_s,
         "wall_time_s": wall,
         "realtime_factor": realtime,

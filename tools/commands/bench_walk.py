@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from tools.commands.sim_walk import add_rotors_argument
+from tools.commands.sim_walk import add_config_argument, add_rotors_argument
 
 NAME = ("bench", "walk")
 HELP = (
@@ -25,6 +25,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="allocation growth over N and 10 N walking cycles (default 20)")
     parser.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
     add_rotors_argument(parser)
+    add_config_argument(parser)
 
 
 def run(args: argparse.Namespace) -> int:
@@ -38,7 +39,7 @@ def run(args: argparse.Namespace) -> int:
         raise CliError("--allocation-cycles: must be >= 1")
     with c_stdout_to_stderr():
         figures = bench_walk(args.duration, args.allocation_cycles, args.timing, args.seed,
-                             args.rotors)
+                             args.rotors, args.config)
     print(format_report(figures), file=sys.stderr if args.json else sys.stdout)
     if args.json:
         print(json.dumps(figures))

@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from tools.commands.sim_walk import add_rotors_argument, with_rotors
+from tools.commands.sim_walk import add_config_argument, add_rotors_argument, configured
 
 NAME = ("sim", "sweep")
 HELP = (
@@ -26,6 +26,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="push duration (default 0.1 s)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
     add_rotors_argument(parser)
+    add_config_argument(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
 
 
@@ -47,7 +48,7 @@ def run(args: argparse.Namespace) -> int:
         raise CliError("--directions, --phases and --jobs: must be >= 1")
     if args.tolerance <= 0.0 or args.max_force <= 0.0 or args.duration <= 0.0:
         raise CliError("--tolerance, --max-force and --duration: must be > 0")
-    config = SimSweepConfig(walk=with_rotors(SimWalkConfig(), args.rotors),
+    config = SimSweepConfig(walk=configured(SimWalkConfig(), args),
                             directions=args.directions, phases=args.phases,
                             tolerance_n=args.tolerance, max_force_n=args.max_force,
                             duration_s=args.duration, jobs=args.jobs)
@@ -79,7 +80,7 @@ def run(args: argparse.Namespace) -> int:
                                   "push_step": config.step, "push_duration_s": config.duration_s,
                                   "bisection_tolerance_n": config.tolerance_n,
                                   "max_force_n": config.max_force_n,
-                                  "rotors": config.walk.rotors}
+                                  "rotors": config.walk.rotors, "config_file": args.config}
         for c in cells:
             key = f"d{c.direction_deg:g}_p{c.phase:g}"
             out[f"{key}_fixed_max_force_n"] = c.fixed_max_force_n

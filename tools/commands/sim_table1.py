@@ -8,7 +8,7 @@ import math
 import sys
 from typing import TYPE_CHECKING
 
-from tools.commands.sim_walk import add_rotors_argument, with_rotors
+from tools.commands.sim_walk import add_config_argument, add_rotors_argument, configured
 
 if TYPE_CHECKING:  # for annotations only: the top level imports the standard library alone
     from tools.sim_walk.table1 import SimTable1
@@ -32,6 +32,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
                         help="upper end of that bisection (default 200 N)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
     add_rotors_argument(parser)
+    add_config_argument(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
 
 
@@ -49,7 +50,7 @@ def run(args: argparse.Namespace) -> int:
         raise CliError(f"--phases: each must be in [0, 1], got {args.phases}")
     if args.tolerance <= 0.0 or args.max_force <= 0.0 or any(f <= 0 for f in args.levels):
         raise CliError("--tolerance, --max-force and --levels: must be > 0")
-    config = SimTableConfig(walk=with_rotors(SimWalkConfig(), args.rotors),
+    config = SimTableConfig(walk=configured(SimWalkConfig(), args),
                             levels_n=tuple(args.levels), phases=tuple(args.phases),
                             seeds=args.seeds, tolerance_n=args.tolerance,
                             max_force_n=args.max_force, jobs=args.jobs)
@@ -61,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
     human = sys.stderr if args.json else sys.stdout
     print(render(table), file=human)
     if args.json:
-        print(json.dumps(to_json(table)))
+        print(json.dumps({**to_json(table), "config_file": args.config}))
     return 0
 
 

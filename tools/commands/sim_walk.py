@@ -45,6 +45,7 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--steps", type=int, default=11, help="steps in the plan (default 11)")
     parser.add_argument("--seed", type=int, default=0, help="simulator seed (default 0)")
     add_rotors_argument(parser)
+    add_config_argument(parser)
     parser.add_argument("--json", action="store_true", help="print one JSON object to stdout")
     parser.add_argument("--out", metavar="DIR", default=None,
                         help="write the recording, summary.json and the figures into DIR")
@@ -73,16 +74,31 @@ def with_rotors(config: SimWalkConfig, rotors: str) -> SimWalkConfig:
     return config.with_corrected_rotors() if rotors == "corrected" else config
 
 
+def add_config_argument(parser: argparse.ArgumentParser) -> None:
+    """``--config FILE`` (``sim walk``, ``sim table1``, ``sim sweep``, ``bench walk``)."""
+    parser.add_argument("--config", metavar="FILE", default=None,
+                        help="TOML overrides of the walk's configuration: tables [walking], "
+                        "[walking.swing], [sim.plant], ... as SimWalkConfig's fields "
+                        "(tools/sim_walk/config_file.py); the flags set timing, pushes, seed, "
+                        "steps and rotors")
+
+
+def configured(config: SimWalkConfig, args: argparse.Namespace) -> SimWalkConfig:
+    """``config`` on the ``--rotors`` plant, with the ``--config`` file's overrides."""
+    from tools.sim_walk.config_file import with_config_file
+
+    return with_config_file(with_rotors(config, args.rotors), args.config)
+
+
 def walk_config(timing: str, pushes: list[str], steps: int, seed: int) -> SimWalkConfig:
     """The walk the flags describe (shared with ``sim table1`` and ``sim sweep``)."""
     import dataclasses
 
     from firmware_py.lipsim.config import Timing
-    from firmware_py.walking.config import WalkingConfig
     from tools.commands.lip_walk import lip_push
     from tools.errors import CliError
     from tools.push_spec import parse_pushes
-    from tools.sim_walk.config import SimWalkConfig
+    from tools.sim_walk.config import SimWalkConfig, whole_stack_walking
 
     if steps < 1:
         raise CliError(f"--steps: must be >= 1, got {steps}")
@@ -91,7 +107,7 @@ def walk_config(timing: str, pushes: list[str], steps: int, seed: int) -> SimWal
         step = getattr(spec.onset, "step", None)
         if step is not None and step > steps:
             raise CliError(f"--push {spec.text!r}: step {step} is past the last step {steps}")
-    walking = WalkingConfig(timing=Timing(timing))
+    walking = dataclasses.replace(whole_stack_walking(), timing=Timing(timing))
     walking = dataclasses.replace(walking, gait=dataclasses.replace(walking.gait,
                                                                     step_count=steps))
     return SimWalkConfig(walking=walking, seed=seed, pushes=tuple(lip_push(s) for s in specs))
@@ -99,19 +115,22 @@ def walk_config(timing: str, pushes: list[str], steps: int, seed: int) -> SimWal
 
 def run(args: argparse.Namespace) -> int:
     from sim_bus.robot.stdio import c_stdout_to_stderr
-    from tools.sim_walk.output import write_outputs
+    from tools.sim_walk.output import summary_json, write_outputs
     from tools.sim_walk.run import run_sim_walk
 
-    config = with_rotors(walk_config(args.timing, args.push, args.steps, args.seed), args.rotors)
+    config = configured(walk_config(args.timing, args.push, args.steps, args.seed), args)
     human = sys.stderr if args.json else sys.stdout
     with c_stdout_to_stderr():
         walk = _published_walk(config, args, human) if args.publish else run_sim_walk(config)
-        paths = write_outputs(walk, config, args.out) if args.out is not None else []
+        paths = (write_outputs(walk, config, args.out, args.config) if args.out is not None
+                 else [])
     print(walk.result.text(), file=human)
+    if args.config is not None:
+        print(f"  configuration: the defaults with the overrides of {args.config}", file=human)
     for path in paths:
         print(f"wrote {path}", file=human)
     if args.json:
-        print(json.dumps(walk.result.as_json()))
+        print(json.dumps(summary_json(walk, args.config)))
     return 0
 
 

@@ -17,6 +17,31 @@ from firmware_py.walking.config import WalkingConfig
 from sim_bus.plant import Terrain, brick_terrain, paper_footholds
 from sim_bus.robot import RobotSimConfig
 
+#: The swing path's end above the brick in the whole stack [m] (SwingConfig): a few mm absorb
+#: the estimate's support-height error (with none, fixed timing fell on 3 of seeds 0-4: the
+#: sole met the brick while the path still descended); 3 mm and the slow press below walk
+#: seeds 0-4 in both modes with every landing within 14.1 mm of its brick.
+LANDING_CLEARANCE_M = 0.003
+#: The press from there down to the brick [m/s] (SwingConfig.press_speed_m_s): the sole meets
+#: it at about this speed with the swing leg's reflected rotor inertia behind it. At 0.2 m/s
+#: the impact threw the robot up off both feet (14-31 unloaded cycles a walk over seeds 0-4,
+#: the stance sole unloaded and turned by up to 2.5 deg, the odometry moved); at 0.1 m/s from
+#: 3 mm it is 1-11, and the press takes 30 ms where it took 25.
+PRESS_SPEED_M_S = 0.1
+
+
+def whole_stack_walking() -> WalkingConfig:
+    """The walking controller's configuration in the whole stack: :class:`WalkingConfig`'s
+    defaults with the swing leg's IK from the upright reference pelvis (not the estimator's
+    attitude, whose few tenths of a degree of bias would tilt every landing; the measured
+    heading still turns it), and the swing path ending :data:`LANDING_CLEARANCE_M` above the
+    brick, pressed down at :data:`PRESS_SPEED_M_S`."""
+    walking = WalkingConfig()
+    return dataclasses.replace(walking, swing=dataclasses.replace(
+        walking.swing, measured_pelvis=False, landing_clearance_m=LANDING_CLEARANCE_M,
+        press_speed_m_s=PRESS_SPEED_M_S))
+
+
 #: Seeded noise on the standing posture at spawn [rad, 1 sigma] (the direct harness's).
 INITIAL_JOINT_NOISE_RAD = 0.003
 BRICK_HEIGHT_M = 0.05
@@ -27,7 +52,8 @@ class SimWalkConfig:
     """One ``strider sim walk``.
 
     Attributes:
-        walking: the walking controller's configuration (timing mode, gait, gains).
+        walking: the walking controller's configuration (timing mode, gait, gains; default
+            :func:`whole_stack_walking`).
         seed: seeds the simulator (spawn posture, motor and sensor noise).
         pushes: pushes on the pelvis; an onset by time counts from the walk's start (the
             first cycle of the walking controller, which then settles ``walking.settle_s`` in
@@ -59,7 +85,7 @@ class SimWalkConfig:
             start [s], wherever the walk is (benchmarks).
     """
 
-    walking: WalkingConfig = field(default_factory=WalkingConfig)
+    walking: WalkingConfig = field(default_factory=whole_stack_walking)
     seed: int = 0
     pushes: tuple[Push, ...] = ()
     harness_s: float = 1.0

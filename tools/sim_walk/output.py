@@ -87,13 +87,21 @@ def annotated_top_view(recording: Recording, run: WalkRun, config: SimWalkConfig
     figure.savefig(path, dpi=110)
 
 
-def write_outputs(run: WalkRun, config: SimWalkConfig, out_dir: str | Path) -> list[Path]:
-    """Recording, summary and figures into ``out_dir`` (created); the paths written."""
+def summary_json(run: WalkRun, config_file: str | None = None) -> dict[str, object]:
+    """The ``--json`` object: the walk's result and the ``--config`` file (null: none)."""
+    return {**run.result.as_json(), "config_file": config_file}
+
+
+def write_outputs(run: WalkRun, config: SimWalkConfig, out_dir: str | Path,
+                  config_file: str | None = None) -> list[Path]:
+    """Recording, summary and figures into ``out_dir`` (created); the paths written.
+    ``config_file``: the ``--config`` file the walk's configuration came from (in the
+    summary)."""
     out = Path(out_dir)
     try:
         out.mkdir(parents=True, exist_ok=True)
         summary = out / SUMMARY_NAME
-        summary.write_text(json.dumps(run.result.as_json(), indent=1) + "\n")
+        summary.write_text(json.dumps(summary_json(run, config_file), indent=1) + "\n")
         mcap = out / RECORDING_NAME
         write_recording(run, config, mcap)
         recording = load_recording(mcap)

@@ -27,7 +27,6 @@ cancels its rotors' fake momentum (``PlantConfig.rotor_momentum_correction``).
 
 from __future__ import annotations
 
-import dataclasses
 import time
 from dataclasses import dataclass
 
@@ -44,18 +43,6 @@ from firmware_py.walking.controller import StandingController, WalkingController
 from firmware_py.walking.planner import WalkingPlanner
 from protocol.robot import RobotDescription
 from tools.harness.plant_model import plant_matched_model
-
-#: The swing path's end above the brick in the whole stack [m] (SwingConfig): a few mm absorb
-#: the estimate's support-height error (with none, fixed timing fell on 3 of seeds 0-4: the
-#: sole met the brick while the path still descended); 3 mm and the slow press below walk
-#: seeds 0-4 in both modes with every landing within 14.1 mm of its brick.
-LANDING_CLEARANCE_M = 0.003
-#: The press from there down to the brick [m/s] (SwingConfig.press_speed_m_s): the sole meets
-#: it at about this speed with the swing leg's reflected rotor inertia behind it. At 0.2 m/s
-#: the impact threw the robot up off both feet (14-31 unloaded cycles a walk over seeds 0-4,
-#: the stance sole unloaded and turned by up to 2.5 deg, the odometry moved); at 0.1 m/s from
-#: 3 mm it is 1-11, and the press takes 30 ms where it took 25.
-PRESS_SPEED_M_S = 0.1
 
 
 @dataclass
@@ -144,12 +131,7 @@ class WalkingStageFactory:
 
     def __init__(self, walking: WalkingConfig, support_height_m: float, capacity: int,
                  realistic_rotors: bool = False) -> None:
-        # The swing leg's IK from the upright reference pelvis (not the estimator's attitude,
-        # whose few tenths of a degree of bias would tilt every landing; the measured heading
-        # still turns it), and the swing path ending 3 mm above the brick, pressed down slowly.
-        self.walking = dataclasses.replace(walking, swing=dataclasses.replace(
-            walking.swing, measured_pelvis=False, landing_clearance_m=LANDING_CLEARANCE_M,
-            press_speed_m_s=PRESS_SPEED_M_S))
+        self.walking = walking
         self.support_height_m = support_height_m
         self.capacity = capacity
         self.realistic_rotors = realistic_rotors
