@@ -141,3 +141,10 @@ def test_table1_and_sweep_take_the_file(tmp_path: Path, monkeypatch: pytest.Monk
         with pytest.raises(StopError):
             cli.main([*command, "--config", str(path)])
     assert [w.walking.retime_cop_fraction for w in seen] == [0.0, 0.0]
+
+
+@pytest.mark.parametrize("path", sorted((Path(__file__).parents[2] / "experiments").glob("*.toml")),
+                         ids=lambda p: p.name)
+def test_the_shipped_experiment_files_load(path: Path) -> None:
+    config = with_config_file(SimWalkConfig(), path)
+    assert config != SimWalkConfig()  # each changes something
