@@ -35,8 +35,7 @@ from protocol.robot import RobotDescription
 from sim_bus.errors import SimBusError
 from sim_bus.plant.body import RobotBody
 from sim_bus.plant.frames import rotation_from_quaternion
-
-Vector3 = tuple[float, float, float]
+from sim_bus.plant.sensing import Vector3
 
 
 def lumped_momentum_in_world(quaternions_xyzw: Sequence[Sequence[float]],
