@@ -63,3 +63,27 @@ def test_without_a_finite_fall_level_there_is_no_such_column() -> None:
     assert table.optimized_survives_fixed_fall is None
     assert all(timing == "fixed" for timing, _ in runner.batches[2:])
     assert to_json(table)["optimized_survives_fixed_fall_force"] is None
+
+
+class OneSeedFalls(ScriptedRunner):
+    """As ScriptedRunner, but at and above the threshold only seed 1 at phase 0.3 falls."""
+
+    def batch(self, timing, forces):
+        return [w if not w.fell or (w.seed, w.phase) == (1, 0.3)
+                else WalkOutcome(w.timing, w.force_n, w.phase, w.seed, False, 11,
+                                 w.rms_cop_error_m, w.pushed_step_s)
+                for w in super().batch(timing, forces)]
+
+
+def test_the_walks_that_fell_at_the_fall_level_are_named() -> None:
+    config = SimTableConfig(tolerance_n=10.0, max_force_n=200.0, jobs=1, seeds=2)
+    table = make_table1(config, runner=OneSeedFalls(config, {"fixed": 130.0,
+                                                             "optimized": 120.0}))
+    fall = table.fixed_fall_force_n
+    assert table.falls_at("fixed", fall) == ((1, 0.3),)
+    assert table.falls_at("optimized", fall) == ((1, 0.3),)
+    assert table.falls_at("optimized", 0.0) == ()
+    assert "(fixed fell on seed 1 phase 0.3; optimized fell on seed 1 phase 0.3)" in render(table)
+    out = to_json(table)
+    assert out["fixed_at_fixed_fall_fell_seed_phase"] == [[1, 0.3]]
+    assert out["optimized_at_fixed_fall_fell_seed_phase"] == [[1, 0.3]]

@@ -129,8 +129,13 @@ def _at_fixed_fall(table: SimTable1) -> str:
     """The line on both timings at fixed timing's fall level."""
     cells = table.at_fixed_fall
     verdict = "survives it" if table.optimized_survives_fixed_fall else "does NOT survive it"
-    return (f"at {table.fixed_fall_force_n:.0f} N: fixed {_text(cells['fixed'])}, optimized "
-            f"{_text(cells['optimized'])}: optimized timing {verdict}")
+    force = table.fixed_fall_force_n
+    fell = "; ".join(f"{timing} fell on " + ", ".join(f"seed {s} phase {p:g}" for s, p in walks)
+                     for timing in ("fixed", "optimized")
+                     if (walks := table.falls_at(timing, force)))
+    return (f"at {force:.0f} N: fixed {_text(cells['fixed'])}, optimized "
+            f"{_text(cells['optimized'])}: optimized timing {verdict}"
+            + (f" ({fell})" if fell else ""))
 
 
 def to_json(table: SimTable1) -> dict[str, object]:
@@ -160,6 +165,8 @@ def to_json(table: SimTable1) -> dict[str, object]:
         out[f"{name}_at_fixed_fall_rms_cop_error_m"] = x.rms_cop_error_m
         out[f"{name}_at_fixed_fall_fell"] = x.fell
         out[f"{name}_at_fixed_fall_walks"] = x.walks
+        out[f"{name}_at_fixed_fall_fell_seed_phase"] = [
+            [seed, phase] for seed, phase in table.falls_at(name, table.fixed_fall_force_n)]
     out["optimized_survives_fixed_fall_force"] = table.optimized_survives_fixed_fall
     out["paper_optimized_over_fixed_no_push"] = PAPER_RATIO["no_push"]
     out["paper_optimized_over_fixed_push_50n"] = PAPER_RATIO["push_50n"]

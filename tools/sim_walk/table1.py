@@ -100,6 +100,11 @@ class SimTable1:
         optimized = self.at_fixed_fall.get("optimized")
         return None if optimized is None else optimized.fell == 0
 
+    def falls_at(self, timing: str, force_n: float) -> tuple[tuple[int, float], ...]:
+        """``(seed, phase)`` of each ``timing`` walk pushed with ``force_n`` [N] that fell."""
+        return tuple(sorted({(w.seed, w.phase) for w in self.walks
+                             if w.timing == timing and w.force_n == force_n and w.fell}))
+
     def ratio(self, column: int) -> float:
         """optimized / fixed RMS CoP error of a column (NaN if either has no survivor)."""
         fixed, optimized = self.rows["fixed"][column], self.rows["optimized"][column]
