@@ -148,3 +148,19 @@ def test_table1_and_sweep_take_the_file(tmp_path: Path, monkeypatch: pytest.Monk
 def test_the_shipped_experiment_files_load(path: Path) -> None:
     config = with_config_file(SimWalkConfig(), path)
     assert config != SimWalkConfig()  # each changes something
+
+
+def test_a_file_reaches_the_walking_controller_end_to_end(
+        tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    """A longer settle in double support delays the first touchdown by as much."""
+    import json
+
+    def first_touchdown(*extra: str) -> float:
+        assert cli.main(["sim", "walk", "--steps", "1", "--json", *extra]) == 0
+        summary = json.loads(capsys.readouterr().out)
+        assert summary["survived"]
+        return summary["touchdown_times_s"][0]
+
+    path = write(tmp_path, f"[walking]\nsettle_s = {SimWalkConfig().walking.settle_s + 0.2}\n")
+    delay = first_touchdown("--config", str(path)) - first_touchdown()
+    assert delay == pytest.approx(0.2, abs=0.011)
