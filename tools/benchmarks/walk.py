@@ -116,13 +116,8 @@ def bench_walk(duration_s: float | None, allocation_cycles: int, timing: str = "
     """Run the benchmark walk; the figures (JSON-ready, keys with units). ``rotors``: the
     plant ``--rotors`` names (``lumped`` or ``corrected``); ``config_file``: TOML overrides
     (:mod:`tools.sim_walk.config_file`)."""
-    if rotors not in ("lumped", "corrected"):
-        raise ValueError(f"rotors {rotors!r}: must be 'lumped' or 'corrected'")
     config = SimWalkConfig(seed=seed, telemetry=False, stop_after_s=duration_s)
-    config = config.with_timing(Timing(timing))
-    if rotors == "corrected":
-        config = config.with_corrected_rotors()
-    config = with_config_file(config, config_file)
+    config = with_config_file(config.with_timing(Timing(timing)).with_rotors(rotors), config_file)
     probe = WalkProbe(allocation_cycles)
     wall = time.perf_counter()
     walk = run_sim_walk(config, on_cycle=probe)

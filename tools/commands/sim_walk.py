@@ -69,11 +69,6 @@ def add_rotors_argument(parser: argparse.ArgumentParser) -> None:
                         "the firmware's (real robot's) armature model")
 
 
-def with_rotors(config: SimWalkConfig, rotors: str) -> SimWalkConfig:
-    """``config`` on the plant ``--rotors`` names."""
-    return config.with_corrected_rotors() if rotors == "corrected" else config
-
-
 def add_config_argument(parser: argparse.ArgumentParser) -> None:
     """``--config FILE`` (``sim walk``, ``sim table1``, ``sim sweep``, ``bench walk``)."""
     parser.add_argument("--config", metavar="FILE", default=None,
@@ -87,7 +82,7 @@ def configured(config: SimWalkConfig, args: argparse.Namespace) -> SimWalkConfig
     """``config`` on the ``--rotors`` plant, with the ``--config`` file's overrides."""
     from tools.sim_walk.config_file import with_config_file
 
-    return with_config_file(with_rotors(config, args.rotors), args.config)
+    return with_config_file(config.with_rotors(args.rotors), args.config)
 
 
 def walk_config(timing: str, pushes: list[str], steps: int, seed: int) -> SimWalkConfig:

@@ -42,6 +42,8 @@ def whole_stack_walking() -> WalkingConfig:
         press_speed_m_s=PRESS_SPEED_M_S))
 
 
+#: The plants ``--rotors`` names (:meth:`SimWalkConfig.with_rotors`).
+ROTORS = ("lumped", "corrected")
 #: Seeded noise on the standing posture at spawn [rad, 1 sigma] (the direct harness's).
 INITIAL_JOINT_NOISE_RAD = 0.003
 BRICK_HEIGHT_M = 0.05
@@ -117,6 +119,13 @@ class SimWalkConfig:
         own model, the real robot's (:class:`~tools.sim_walk.stages.WalkingStageFactory`)."""
         plant = dataclasses.replace(self.sim.plant, rotor_momentum_correction=True)
         return dataclasses.replace(self, sim=dataclasses.replace(self.sim, plant=plant))
+
+    def with_rotors(self, rotors: str) -> SimWalkConfig:
+        """The same walk on the plant ``rotors`` names: ``"corrected"``
+        (:meth:`with_corrected_rotors`) or ``"lumped"`` (this one, unchanged)."""
+        if rotors not in ROTORS:
+            raise ValueError(f"rotors {rotors!r}: must be one of {', '.join(ROTORS)}")
+        return self.with_corrected_rotors() if rotors == "corrected" else self
 
     @property
     def rotors(self) -> str:
