@@ -5,12 +5,15 @@ from __future__ import annotations
 
 import math
 
+import pytest
+
 from tools.commands.sim_table1 import render, to_json
 from tools.sim_walk.table1 import Runner, SimTableConfig, WalkOutcome, make_table1
 
 
 class ScriptedRunner(Runner):
-    """Walks that fall at ``falls_from_n[timing]`` and above; RMS grows with the force."""
+    """Walks that fall at ``falls_from_n[timing]`` and above; RMS grows with the force (the
+    command's is half the measured one's with fixed timing, a third with optimized)."""
 
     def __init__(self, config: SimTableConfig, falls_from_n: dict[str, float]) -> None:
         self.config, self.progress, self.pool = config, None, None
@@ -21,8 +24,9 @@ class ScriptedRunner(Runner):
         forces = tuple(forces)
         self.batches.append((timing, forces))
         c = self.config
+        share = 0.5 if timing == "fixed" else 1.0 / 3.0
         return [WalkOutcome(timing, f, p, s, f >= self.falls_from_n[timing], 11,
-                            0.05 + f * 1e-4, 0.6)
+                            0.05 + f * 1e-4, share * (0.05 + f * 1e-4), 0.6)
                 for f in forces for p in (c.phases if f > 0.0 else (0.0,))
                 for s in range(c.seeds)]
 
@@ -71,7 +75,7 @@ class OneSeedFalls(ScriptedRunner):
     def batch(self, timing, forces):
         return [w if not w.fell or (w.seed, w.phase) == (1, 0.3)
                 else WalkOutcome(w.timing, w.force_n, w.phase, w.seed, False, 11,
-                                 w.rms_cop_error_m, w.pushed_step_s)
+                                 w.rms_cop_error_m, w.rms_cop_command_error_m, w.pushed_step_s)
                 for w in super().batch(timing, forces)]
 
 
@@ -87,3 +91,20 @@ def test_the_walks_that_fell_at_the_fall_level_are_named() -> None:
     out = to_json(table)
     assert out["fixed_at_fixed_fall_fell_seed_phase"] == [[1, 0.3]]
     assert out["optimized_at_fixed_fall_fell_seed_phase"] == [[1, 0.3]]
+
+
+def test_the_cop_command_gets_its_own_rows_and_ratios() -> None:
+    table = make_table1(CONFIG, runner=ScriptedRunner(CONFIG, {"fixed": 130.0,
+                                                               "optimized": 160.0}))
+    assert math.isclose(table.ratio(0), 1.0)
+    assert math.isclose(table.ratio(0, "command"), 2.0 / 3.0)
+    assert math.isclose(table.ratio(1, "command"), 2.0 / 3.0)
+    out = to_json(table)
+    assert math.isclose(out["fixed_push_50n_rms_cop_command_error_m"], 0.5 * (0.05 + 50e-4))
+    assert math.isclose(out["optimized_over_fixed_no_push_command"], 2.0 / 3.0)
+    assert math.isclose(out["optimized_over_fixed_no_push"], 1.0)
+    text = render(table)
+    assert "the CoP command's modification u_t - u_0" in text
+    assert text.count("opt/fixed") == 2 and "0.67" in text
+    with pytest.raises(ValueError, match="'measured' or 'command'"):
+        table.ratio(0, "truth")

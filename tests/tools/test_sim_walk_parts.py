@@ -85,13 +85,15 @@ def test_push_text_is_the_push_spec_syntax() -> None:
 
 
 def test_a_table_cell_averages_the_survivors_and_counts_the_falls() -> None:
-    walks = [WalkOutcome("fixed", 50.0, 0.3, 0, False, 11, 0.05, 0.55),
-             WalkOutcome("fixed", 50.0, 0.6, 0, False, 11, 0.07, 0.57),
-             WalkOutcome("fixed", 50.0, 0.6, 1, True, 4, 0.30, None)]
+    walks = [WalkOutcome("fixed", 50.0, 0.3, 0, False, 11, 0.05, 0.02, 0.55),
+             WalkOutcome("fixed", 50.0, 0.6, 0, False, 11, 0.07, 0.04, 0.57),
+             WalkOutcome("fixed", 50.0, 0.6, 1, True, 4, 0.30, 0.20, None)]
     c = cell(50.0, walks)
     assert c.walks == 3 and c.fell == 1
     assert math.isclose(c.rms_cop_error_m, 0.06) and math.isclose(c.pushed_step_s, 0.56)
+    assert math.isclose(c.rms_cop_command_error_m, 0.03)
     assert cell(0.0, walks[2:]).rms_cop_error_m is None
+    assert cell(0.0, walks[2:]).rms_cop_command_error_m is None
 
 
 def test_the_sweep_ratio_leaves_out_cells_where_fixed_survives_nothing() -> None:

@@ -76,16 +76,24 @@ def _heads(table: SimTable1) -> list[str]:
     return ["no push"] + [f"{f:g} N" for f in table.config.levels_n]
 
 
-def _text(cell) -> str:
-    if cell.rms_cop_error_m is None:
+def _text(cell, kind: str = "measured") -> str:
+    from tools.sim_walk.table1 import cell_rms
+
+    rms = cell_rms(cell, kind)
+    if rms is None:
         return f"fell {cell.fell}/{cell.walks}"
-    return f"{cell.rms_cop_error_m:.4f}" + (f" ({cell.fell}/{cell.walks} fell)" if cell.fell
-                                            else "")
+    return f"{rms:.4f}" + (f" ({cell.fell}/{cell.walks} fell)" if cell.fell else "")
+
+
+def _ratio_line(table: SimTable1, kind: str, width: int) -> str:
+    ratios = [table.ratio(k, kind) for k in range(len(table.forces_n))]
+    return f"{'opt/fixed':<11}" + "".join(
+        f"{('-' if math.isnan(r) else f'{r:.2f}'):>{width}}" for r in ratios)
 
 
 def render(table: SimTable1) -> str:
     """The human table, the ratios next to the paper's, the fall level."""
-    from tools.sim_walk.referee import RMS_COP_DEFINITION
+    from tools.sim_walk.referee import RMS_COP_COMMAND_DEFINITION, RMS_COP_DEFINITION
     from tools.sim_walk.table1 import PAPER_RATIO, PAPER_RMS_M
 
     c = table.config
@@ -103,11 +111,15 @@ def render(table: SimTable1) -> str:
     paper = [PAPER_RMS_M[n] for n in ("fixed", "optimized")]
     lines.append(f"{'paper f/o':<11}" + "".join(
         f"{f'{a:.4f} / {b:.4f}':>{width}}" for a, b in zip(paper[0], paper[1], strict=False)))
-    ratios = [table.ratio(k) for k in range(len(heads))]
-    lines.append(f"{'opt/fixed':<11}" + "".join(
-        f"{('-' if math.isnan(r) else f'{r:.2f}'):>{width}}" for r in ratios))
-    lines.append(f"{'paper o/f':<11}{PAPER_RATIO['no_push']:>{width}.2f}"
-                 f"{PAPER_RATIO['push_50n']:>{width}.2f}{'(fixed: NaN)':>{width}}")
+    paper_ratios = (f"{'paper o/f':<11}{PAPER_RATIO['no_push']:>{width}.2f}"
+                    f"{PAPER_RATIO['push_50n']:>{width}.2f}{'(fixed: NaN)':>{width}}")
+    lines += [_ratio_line(table, "measured", width), paper_ratios,
+              "the CoP command's modification u_t - u_0, the same walks [m] (the LIP's CoP, "
+              "which the paper's optimization minimizes; the measured CoP also carries the "
+              "legs' angular momentum and the inner loops' tracking):"]
+    for name, cells in table.rows.items():
+        lines.append(f"{name:<11}" + "".join(f"{_text(x, 'command'):>{width}}" for x in cells))
+    lines += [_ratio_line(table, "command", width), paper_ratios]
     lines.append("single support of the pushed step [s] (mean of survivors):")
     for name, cells in table.rows.items():
         lines.append(f"{name:<11}" + "".join(
@@ -122,6 +134,7 @@ def render(table: SimTable1) -> str:
                      f"{table.fixed_fall_force_n:.0f} N (bisection, {c.tolerance_n:g} N)")
         lines.append(_at_fixed_fall(table))
     lines.append(f"RMS CoP error: {RMS_COP_DEFINITION}")
+    lines.append(f"CoP command's: {RMS_COP_COMMAND_DEFINITION}")
     return "\n".join(lines)
 
 
@@ -139,7 +152,8 @@ def _at_fixed_fall(table: SimTable1) -> str:
 
 
 def to_json(table: SimTable1) -> dict[str, object]:
-    """Flat JSON: ``<row>_<column>_rms_cop_error_m`` (null if all fell), ``..._fell``."""
+    """Flat JSON: ``<row>_<column>_rms_cop_error_m`` and ``..._rms_cop_command_error_m`` (null
+    if all fell), ``..._fell``; ``optimized_over_fixed_<column>`` and ``..._command``."""
     from tools.sim_walk.table1 import PAPER_RATIO
 
     c = table.config
@@ -155,12 +169,14 @@ def to_json(table: SimTable1) -> dict[str, object]:
     for name, cells in table.rows.items():
         for key, x in zip(keys, cells, strict=True):
             out[f"{name}_{key}_rms_cop_error_m"] = x.rms_cop_error_m
+            out[f"{name}_{key}_rms_cop_command_error_m"] = x.rms_cop_command_error_m
             out[f"{name}_{key}_fell"] = x.fell
             out[f"{name}_{key}_walks"] = x.walks
             out[f"{name}_{key}_pushed_step_s"] = x.pushed_step_s
     for k, key in enumerate(keys):
-        ratio = table.ratio(k)
-        out[f"optimized_over_fixed_{key}"] = None if math.isnan(ratio) else ratio
+        for kind, suffix in (("measured", ""), ("command", "_command")):
+            ratio = table.ratio(k, kind)
+            out[f"optimized_over_fixed_{key}{suffix}"] = None if math.isnan(ratio) else ratio
     for name, x in table.at_fixed_fall.items():
         out[f"{name}_at_fixed_fall_rms_cop_error_m"] = x.rms_cop_error_m
         out[f"{name}_at_fixed_fall_fell"] = x.fell

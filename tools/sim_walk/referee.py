@@ -39,6 +39,12 @@ RMS_COP_DEFINITION = (
     "(after the settle) to rest or to the fall"
 )
 
+RMS_COP_COMMAND_DEFINITION = (
+    "du = the controller's CoP command (the DCM controller's u_t, before the CoP loop) - the "
+    "same nominal CoP, the same cycles: the CoP modification the paper's optimization "
+    "minimizes (||u_t - u_0||, eqs. 6-7)"
+)
+
 REST = "rest"
 #: The glue's stop reason when ``SimWalkConfig.stop_after_s`` ended the run (not a fall).
 STOP_AFTER = "stop_after_s"

@@ -2,13 +2,21 @@
 
 Columns: no push, the push levels (default 50 N and 100 N, held 0.1 s, forward), each pushed at
 several phases of step 3's single support and with several seeds; a cell is the mean RMS CoP
-error (:data:`~tools.sim_walk.referee.RMS_COP_DEFINITION`) over the walks that survived, with
-the count of those that fell (the paper's NaN is a cell where every walk fell). Then the push
-level at which fixed timing starts to fall, by bisection: fixed timing *survives* a force when
-every (phase, seed) walk of the table survives it; and both timings at that level (the fixed
-walks are the bisection's own at it, the optimized ones are run there): the paper's claim is
-that optimized timing survives what makes fixed timing fall. Walks run in ``jobs`` worker processes
-(each its own PyBullet), in a fixed order, so the table is deterministic.
+error over the walks that survived, with the count of those that fell (the paper's NaN is a
+cell where every walk fell). Each cell has it twice: the CoP the robot measured
+(:data:`~tools.sim_walk.referee.RMS_COP_DEFINITION`), and the controller's CoP command
+(:data:`~tools.sim_walk.referee.RMS_COP_COMMAND_DEFINITION`), the modification ``u_t - u_0``
+the paper's optimization minimizes. The LIP's CoP is, on the multi-body robot, the centroidal
+moment pivot: the measured CoP differs from it by the angular momentum rate about the CoM
+(mostly the swing leg's, which the inverse dynamics asks the ankles for) and by the inner
+loops' tracking (DEVELOPING.md, "Where the measured CoP error comes from").
+
+Then the push level at which fixed timing starts to fall, by bisection: fixed timing
+*survives* a force when every (phase, seed) walk of the table survives it; and both timings at
+that level (the fixed walks are the bisection's own at it, the optimized ones are run there):
+the paper's claim is that optimized timing survives what makes fixed timing fall. Walks run in
+``jobs`` worker processes (each its own PyBullet), in a fixed order, so the table is
+deterministic.
 """
 
 from __future__ import annotations
@@ -67,15 +75,18 @@ class WalkOutcome:
     fell: bool
     steps_taken: int
     rms_cop_error_m: float
+    rms_cop_command_error_m: float
     pushed_step_s: float | None  # single support of the pushed step, if it was completed
 
 
 @dataclass(frozen=True)
 class TableCell:
-    """Mean RMS CoP error over the surviving walks [m] (None: all fell), walks and falls."""
+    """Mean RMS CoP errors over the surviving walks [m] (None: all fell): the measured CoP's
+    and the CoP command's; walks and falls."""
 
     force_n: float
     rms_cop_error_m: float | None
+    rms_cop_command_error_m: float | None
     walks: int
     fell: int
     pushed_step_s: float | None
@@ -105,12 +116,20 @@ class SimTable1:
         return tuple(sorted({(w.seed, w.phase) for w in self.walks
                              if w.timing == timing and w.force_n == force_n and w.fell}))
 
-    def ratio(self, column: int) -> float:
-        """optimized / fixed RMS CoP error of a column (NaN if either has no survivor)."""
-        fixed, optimized = self.rows["fixed"][column], self.rows["optimized"][column]
-        if fixed.rms_cop_error_m is None or optimized.rms_cop_error_m is None:
-            return math.nan
-        return optimized.rms_cop_error_m / fixed.rms_cop_error_m
+    def ratio(self, column: int, kind: str = "measured") -> float:
+        """optimized / fixed RMS CoP error of a column (NaN if either has no survivor);
+        ``kind`` ``measured`` (the measured CoP's) or ``command`` (the CoP command's)."""
+        a, b = (cell_rms(self.rows[t][column], kind) for t in ("fixed", "optimized"))
+        return math.nan if a is None or b is None else b / a
+
+
+def cell_rms(cell: TableCell, kind: str) -> float | None:
+    """A cell's mean RMS error [m] of ``kind`` (``measured`` or ``command``)."""
+    if kind == "measured":
+        return cell.rms_cop_error_m
+    if kind == "command":
+        return cell.rms_cop_command_error_m
+    raise ValueError(f"kind: 'measured' or 'command', got {kind!r}")
 
 
 def walk_task(args: tuple[SimWalkConfig, str, float, float, int, SimTableConfig]
@@ -127,7 +146,7 @@ def walk_task(args: tuple[SimWalkConfig, str, float, float, int, SimTableConfig]
     durations = r.step_durations_s
     pushed = durations[table.step - 1] if len(durations) >= table.step else None
     return WalkOutcome(timing, force, phase, seed, not r.survived, r.steps_taken,
-                       r.rms_cop_error_m, pushed)
+                       r.rms_cop_error_m, r.rms_cop_command_error_m, pushed)
 
 
 class Runner:
@@ -160,8 +179,9 @@ def cell(force_n: float, walks: Sequence[WalkOutcome]) -> TableCell:
     """The table's cell of the walks of one timing at one force."""
     alive = [w for w in walks if not w.fell]
     rms = sum(w.rms_cop_error_m for w in alive) / len(alive) if alive else None
+    command = sum(w.rms_cop_command_error_m for w in alive) / len(alive) if alive else None
     pushed = [w.pushed_step_s for w in alive if w.pushed_step_s is not None]
-    return TableCell(force_n, rms, len(walks), len(walks) - len(alive),
+    return TableCell(force_n, rms, command, len(walks), len(walks) - len(alive),
                      sum(pushed) / len(pushed) if pushed and force_n > 0 else None)
 
 
