@@ -16,7 +16,8 @@ from tools.sim_walk.run import run_sim_walk
 
 KEYS = (
     "timing", "seed", "rotors", "steps_planned", "steps_taken", "fell", "fall_reason", "survived",
-    "ik_out_of_reach_cycles", "ik_out_of_reach_swing_cycles",
+    "ik_out_of_reach_cycles", "ik_out_of_reach_swing_cycles", "joint_speed_peak_rad_s",
+    "joint_speed_peak_joint", "joint_speed_peak_over_limit", "joint_speed_over_limit_cycles",
     "landing_errors_m", "max_landing_error_m", "step_durations_s", "rms_cop_error_m",
     "rms_cop_error_truth_m", "rms_cop_command_error_m", "rms_cop_error_definition", "pushes",
     "push_onsets_s", "push_detections", "push_detection_latencies_s", "controller_median_us",
@@ -45,6 +46,13 @@ def test_sim_walk_json_and_out_dir_and_strider_plot_reads_the_recording(
     assert "strider sim walk: optimized timing" in captured.err
     assert (f"leg IK out of reach: {summary['ik_out_of_reach_cycles']} leg-cycles "
             f"({summary['ik_out_of_reach_swing_cycles']} on the swing leg") in captured.err
+    # Two steps swing the knees: the peak is a leg joint, measured, and against its limit.
+    assert summary["joint_speed_peak_joint"].startswith(("right_", "left_"))
+    assert summary["joint_speed_peak_rad_s"] > 1.0
+    assert math.isclose(summary["joint_speed_peak_over_limit"],
+                        summary["joint_speed_peak_rad_s"] / 3.54, rel_tol=0.05)
+    assert (f"joint speed: peak {summary['joint_speed_peak_rad_s']:.2f} rad/s at "
+            f"{summary['joint_speed_peak_joint']}") in captured.err
     for name in ("walk.mcap", "summary.json", *FIGURES):
         assert (out / name).stat().st_size > 0, name
     assert json.loads((out / "summary.json").read_text())["steps_taken"] == summary["steps_taken"]

@@ -14,6 +14,8 @@ After each cycle of the walk (:meth:`Referee.after_cycle`) it
   the DCM error was;
 - counts the unloaded cycles: the ground carrying less than ``unloaded_force_fraction`` of
   the robot's weight on its feet (the plant's truth), a landing's bounce;
+- watches the joint speeds the robot measured against each motor's rated speed
+  (:class:`~tools.sim_walk.speed.JointSpeedWatch`): the emulated motors do not limit them;
 - calls a fall (the plant's truth): pelvis lower than ``fall_height_fraction`` of the LIP
   height above the support, trunk tilt past ``fall_tilt_deg``, or any link but a foot touching
   the terrain;
@@ -30,6 +32,7 @@ from sim_bus.plant import ContactPoint, Plant
 from sim_bus.plant.frames import rotation_from_quaternion
 from sim_bus.plant.sensing import center_of_pressure
 from tools.sim_walk.config import SimWalkConfig
+from tools.sim_walk.speed import JointSpeedWatch
 from tools.sim_walk.stages import WalkingStages
 
 RMS_COP_DEFINITION = (
@@ -78,6 +81,8 @@ class Referee:
         lip = config.walking.lip
         self.unloaded_below_n = config.unloaded_force_fraction * lip.mass_kg * lip.gravity_mps2
         self.unloaded_cycles = 0
+        self.joint_speed = JointSpeedWatch(
+            d.joint_names, [j.limits.velocity_rad_s for j in d.actuated_joints])
 
     def rms_cop_error_m(self, kind: str = "measured") -> float:
         """The RMS CoP error so far [m] (``measured``, ``truth`` or ``command``)."""
@@ -113,6 +118,7 @@ class Referee:
         if walking:
             carried = sum(c.normal_force_n for c in contacts if c.link in self.foot_links)
             self.unloaded_cycles += int(carried < self.unloaded_below_n)
+            self.joint_speed.update(self.state.joints.velocity_rad_s)
         reason = self._fall(contacts)
         if reason:
             self.fall_reason, self.fall_time_s = reason, now_s

@@ -41,6 +41,10 @@ class WalkResult:
     unloaded_force_fraction: float
     ik_out_of_reach_cycles: int
     ik_out_of_reach_swing_cycles: int
+    joint_speed_peak_rad_s: float
+    joint_speed_peak_joint: str
+    joint_speed_peak_over_limit: float
+    joint_speed_over_limit_cycles: int
     step_durations_s: tuple[float, ...]
     touchdown_times_s: tuple[float, ...]
     early_touchdowns: int
@@ -99,6 +103,10 @@ class WalkResult:
             f"  leg IK out of reach: {self.ik_out_of_reach_cycles} leg-cycles "
             f"({self.ik_out_of_reach_swing_cycles} on the swing leg; the hip-ankle distance "
             "clamped, the knee at its least bend)",
+            f"  joint speed: peak {self.joint_speed_peak_rad_s:.2f} rad/s at "
+            f"{self.joint_speed_peak_joint or '-'}, {self.joint_speed_peak_over_limit:.2f} x its "
+            f"motor's rated speed; {self.joint_speed_over_limit_cycles} cycles above a rated "
+            "speed (the emulated motors do not limit it, the real ones do)",
             "  single-support durations [s]: "
             + " ".join(f"{d:.3f}" for d in self.step_durations_s),
             f"  RMS CoP error: {self.rms_cop_error_m:.4f} m (measured CoP vs the plan's nominal "
@@ -177,6 +185,7 @@ def make_result(config: SimWalkConfig, glue: WalkGlue, summary: RunSummary,
         unloaded_force_fraction=config.unloaded_force_fraction,
         ik_out_of_reach_cycles=stages.controller.ik_clamped,
         ik_out_of_reach_swing_cycles=stages.controller.ik_clamped_swing,
+        **_joint_speed(referee),
         step_durations_s=tuple(schedule.step_durations_s), touchdown_times_s=since,
         early_touchdowns=schedule.early_touchdowns, late_touchdowns=schedule.late_touchdowns,
         rms_cop_error_m=referee.rms_cop_error_m("measured") if referee else math.nan,
@@ -199,6 +208,17 @@ def make_result(config: SimWalkConfig, glue: WalkGlue, summary: RunSummary,
         wire_time_per_cycle_median_us=float(np.median(wire)) * 1e6,
         sensor_problems="; ".join(summary.sensor_problems),
     )
+
+
+def _joint_speed(referee) -> dict[str, object]:
+    """The walk's joint-speed fields (zeros without a referee)."""
+    if referee is None:
+        return {"joint_speed_peak_rad_s": 0.0, "joint_speed_peak_joint": "",
+                "joint_speed_peak_over_limit": 0.0, "joint_speed_over_limit_cycles": 0}
+    w = referee.joint_speed
+    return {"joint_speed_peak_rad_s": w.peak_speed_rad_s, "joint_speed_peak_joint": w.peak_joint,
+            "joint_speed_peak_over_limit": w.peak_ratio,
+            "joint_speed_over_limit_cycles": w.over_limit_cycles}
 
 
 def _fall_time(glue: WalkGlue, t0: float) -> float | None:
