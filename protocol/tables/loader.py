@@ -19,6 +19,7 @@ File layout (see ``data/pro_r.toml`` for a commented example)::
     [blocks.<name>]       address, length, fields, indirect_first?, note?
     [models.<NAME>]       number, resolution, gear_ratio, velocity_unit_rpm, current_unit_ma,
                           torque_constant_nm_per_a, assumed?, assumption?, uncertain?, note?,
+                          speed_torque? (:mod:`protocol.tables.speed_torque`),
                           items.<item> = { overrides }
 """
 
@@ -36,6 +37,7 @@ from protocol.tables import _schema as s
 from protocol.tables._family import Header, parse_blocks, parse_header, parse_misc
 from protocol.tables.item import ControlTable, Item, close_names
 from protocol.tables.model import BaudRate, Family, Model, Unit
+from protocol.tables.speed_torque import parse_speed_torque
 
 TOP_REQUIRED = frozenset(
     {"family", "units", "items", "baud_rates", "hardware_error_bits", "blocks", "models"}
@@ -50,7 +52,9 @@ MODEL_REQUIRED = frozenset(
         "torque_constant_nm_per_a",
     }
 )
-MODEL_OPTIONAL = frozenset({"assumed", "assumption", "uncertain", "note", "items"})
+MODEL_OPTIONAL = frozenset(
+    {"assumed", "assumption", "uncertain", "note", "items", "speed_torque"}
+)
 #: Model constants that may be "unknown" and then carry a documented stand-in in [assumed].
 ASSUMABLE = ("gear_ratio", "velocity_unit_rpm", "torque_constant_nm_per_a")
 
@@ -150,6 +154,8 @@ def _model(
         assumption=s.get_str(ctx, raw, "assumption", ""),
         uncertain=s.get_str_list(ctx, raw, "uncertain", set(MODEL_REQUIRED)),
         note=s.get_str(ctx, raw, "note", ""),
+        speed_torque=(parse_speed_torque(ctx, raw["speed_torque"])
+                      if "speed_torque" in raw else None),
         table=table,
         units=resolved,
         blocks=blocks,

@@ -16,6 +16,7 @@ from protocol.errors import ConfigError, ProtocolError
 from protocol.tables import convert
 from protocol.tables.blocks import BlockLayout
 from protocol.tables.item import ControlTable, Item, UnknownNameError, close_names
+from protocol.tables.speed_torque import SpeedTorque
 
 
 @dataclass(frozen=True)
@@ -47,7 +48,9 @@ class Model:
     ``gear_ratio``, ``velocity_unit_rpm`` (output rev/min per velocity LSB),
     ``current_unit_ma`` (mA per current LSB), ``torque_constant_nm_per_a`` (an *estimate*,
     output N m per motor A; ``None`` if not derivable). ``assumed`` holds stand-ins for unknown
-    constants as ``(field, value)`` pairs, explained by ``assumption``.
+    constants as ``(field, value)`` pairs, explained by ``assumption``. ``speed_torque``: the
+    motor's speed-torque line (:class:`~protocol.tables.speed_torque.SpeedTorque`), ``None``
+    where ROBOTIS prints no speeds.
     """
 
     name: str
@@ -70,6 +73,7 @@ class Model:
     assumption: str = ""
     uncertain: tuple[str, ...] = ()
     note: str = ""
+    speed_torque: SpeedTorque | None = None
 
     # --- items -------------------------------------------------------------------------
     def item(self, name: str) -> Item:

@@ -21,6 +21,12 @@ this emulator makes by default and why:
 * Torque from current: ``tau = Kt * efficiency * i``; Kt is the table's estimate (spec
   continuous torque / continuous current, which already contains the gear losses, hence
   ``gear_efficiency = 1.0`` by default; about +-50 %, dynamixel.md 3.5).
+* ``speed_torque_limit`` — the supply voltage against the back-EMF: with it, the coil current
+  is also kept inside the model's speed-torque line at the joint's speed
+  (:mod:`protocol.tables.speed_torque`; an H54 gives no torque toward the motion past its
+  33 rpm no-load speed). Off by default: the emulated motors then give the commanded current
+  at any speed, as they always did (the walk's figures were measured so); a model without
+  the line in its table cannot be emulated with it on.
 """
 
 from __future__ import annotations
@@ -93,6 +99,7 @@ class DeviceConfig:
     thermal_time_constant_s: float = 600.0
     heating_c_per_a2: float = 0.58
     turnaround_s: float = 0.0
+    speed_torque_limit: bool = False
 
     def __post_init__(self) -> None:
         positive = ("control_rate_hz", "thermal_time_constant_s")

@@ -187,7 +187,8 @@ class Device:
         motor = self.motor
         if dt_s == self._one_step_s and not self._pending_ns:  # one step (the lockstep case)
             thermal = motor.thermal
-            if dt_s == thermal.held_dt_s and motor.version == self.memory.version:
+            if (dt_s == thermal.held_dt_s and motor.version == self.memory.version
+                    and motor.holds_at_speed()):
                 motor.joint.apply_torque(motor.held_torque)  # MotorModel.step's held step
                 thermal.held_steps += 1
                 return

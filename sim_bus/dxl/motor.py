@@ -61,6 +61,8 @@ class MotorModel(MotorParameters):
         "_normals",
         "_present",
         "_present_base",
+    "_speed_gradient_a",
+    "_speed_no_load_rad_s",
         "_torque_per_a",
         "a_scale",
         "config",
@@ -152,6 +154,7 @@ class MotorModel(MotorParameters):
         homing = model.item("homing_offset")
         self._homing = (homing.struct.unpack_from, homing.address)
         self._torque_per_a = self.kt * config.gear_efficiency
+        self._speed_gradient_a, self._speed_no_load_rad_s = self._speed_line(model, config)
         self._loader = self._loaders()
         self.current_a = 0.0
         self.thermal = Thermal(config)
@@ -186,6 +189,34 @@ class MotorModel(MotorParameters):
     @property
     def detected_errors(self) -> int:
         return self.thermal.detected_errors
+
+    def _speed_line(self, model: tables.Model, config: DeviceConfig) -> tuple[float, float]:
+        """``(gradient [A s/rad], no-load speed [rad/s])`` of the speed-torque line in coil
+        current, or ``(0, 0)`` when ``config.speed_torque_limit`` is off."""
+        if not config.speed_torque_limit:
+            return 0.0, 0.0
+        line = model.speed_torque
+        if line is None:
+            raise DxlSimError(f"model {model.name}: speed_torque_limit is on, but the model's "
+                              "table has no speed_torque line")
+        return line.gradient_nm_s_per_rad / self._torque_per_a, line.no_load_speed_rad_s
+
+    @property
+    def speed_limited(self) -> bool:
+        """Whether the speed-torque line bounds the current (``speed_torque_limit``)."""
+        return self._speed_gradient_a > 0.0
+
+    def holds_at_speed(self) -> bool:
+        """Whether the held current is still inside the speed-torque line (always without
+        the line): a held step may apply the same torque again."""
+        return not self._speed_gradient_a or self._speed_bounded(self.current_a) == self.current_a
+
+    def _speed_bounded(self, current_a: float) -> float:
+        """``current_a`` [A] kept inside what the supply leaves at the joint's speed."""
+        w = self.joint.velocity()
+        g, w0 = self._speed_gradient_a, self._speed_no_load_rad_s
+        high, low = g * (w0 - w), -g * (w0 + w)
+        return high if current_a > high else (low if current_a < low else current_a)
 
     @staticmethod
     def _present_block(model: tables.Model) -> tuple[Callable[..., None], int] | None:
@@ -230,7 +261,7 @@ class MotorModel(MotorParameters):
             thermal.release()
             self._load()
             self.version = self.mem.version
-        elif dt_s == thermal.held_dt_s:
+        elif dt_s == thermal.held_dt_s and self.holds_at_speed():
             self.joint.apply_torque(self.held_torque)
             thermal.held_steps += 1
             return 0
@@ -247,12 +278,17 @@ class MotorModel(MotorParameters):
             current = self._velocity_loop(_clamp(self.goal_w, self.v_limit), dt_s)
         else:
             current = self._velocity_loop(self._position_loop(dt_s), dt_s)
+        commanded = current
+        if self._speed_gradient_a:
+            current = self._speed_bounded(current)
         self.current_a = current
         torque = self._torque_per_a * current
         self.joint.apply_torque(torque)
         if self.owns_joint:
             self.joint.step(dt_s)  # type: ignore[attr-defined]
-        constant = self.torque_on and self.mode in (0, 16) and not self.owns_joint
+        # A current the speed bound changed is not held: the bound moves with the speed.
+        constant = (self.torque_on and self.mode in (0, 16) and not self.owns_joint
+                    and current == commanded)
         errors = thermal.step(current, dt_s, self.temp_limit, self.volt_range, constant)
         if thermal.held_dt_s:
             self.held_torque = torque

@@ -164,3 +164,25 @@ def test_a_file_reaches_the_walking_controller_end_to_end(
     path = write(tmp_path, f"[walking]\nsettle_s = {SimWalkConfig().walking.settle_s + 0.2}\n")
     delay = first_touchdown("--config", str(path)) - first_touchdown()
     assert delay == pytest.approx(0.2, abs=0.011)
+
+
+def test_the_motors_speed_torque_line_is_switched_on_from_the_file(tmp_path: Path) -> None:
+    """``[sim.device] speed_torque_limit`` reaches every emulated motor and the summary."""
+    path = write(tmp_path, "[sim.device]\nspeed_torque_limit = true\n")
+    config = dataclasses.replace(with_config_file(SimWalkConfig(), str(path)), telemetry=False,
+                                 walking=dataclasses.replace(
+                                     SimWalkConfig().walking,
+                                     gait=dataclasses.replace(SimWalkConfig().walking.gait,
+                                                              step_count=1)))
+    limited: list[bool] = []
+
+    def look(glue, cycle: int) -> None:
+        if not limited:
+            limited.extend(d.motor.speed_limited
+                           for chain in glue.sim.chains.values() for d in chain.devices)
+
+    result = walk_run.run_sim_walk(config, on_cycle=look).result
+    assert limited and all(limited) and len(limited) == 20
+    assert result.motor_speed_torque_limit
+    assert "keep to their speed-torque line" in result.text()
+    assert not SimWalkConfig().sim.device.speed_torque_limit  # off by default

@@ -45,6 +45,7 @@ class WalkResult:
     joint_speed_peak_joint: str
     joint_speed_peak_over_limit: float
     joint_speed_over_limit_cycles: int
+    motor_speed_torque_limit: bool
     step_durations_s: tuple[float, ...]
     touchdown_times_s: tuple[float, ...]
     early_touchdowns: int
@@ -106,7 +107,10 @@ class WalkResult:
             f"  joint speed: peak {self.joint_speed_peak_rad_s:.2f} rad/s at "
             f"{self.joint_speed_peak_joint or '-'}, {self.joint_speed_peak_over_limit:.2f} x its "
             f"motor's rated speed; {self.joint_speed_over_limit_cycles} cycles above a rated "
-            "speed (the emulated motors do not limit it, the real ones do)",
+            "speed " + ("(the emulated motors keep to their speed-torque line)"
+                        if self.motor_speed_torque_limit else
+                        "(the emulated motors do not limit it, the real ones do: "
+                        "[sim.device] speed_torque_limit)"),
             "  single-support durations [s]: "
             + " ".join(f"{d:.3f}" for d in self.step_durations_s),
             f"  RMS CoP error: {self.rms_cop_error_m:.4f} m (measured CoP vs the plan's nominal "
@@ -186,6 +190,7 @@ def make_result(config: SimWalkConfig, glue: WalkGlue, summary: RunSummary,
         ik_out_of_reach_cycles=stages.controller.ik_clamped,
         ik_out_of_reach_swing_cycles=stages.controller.ik_clamped_swing,
         **_joint_speed(referee),
+        motor_speed_torque_limit=config.sim.device.speed_torque_limit,
         step_durations_s=tuple(schedule.step_durations_s), touchdown_times_s=since,
         early_touchdowns=schedule.early_touchdowns, late_touchdowns=schedule.late_touchdowns,
         rms_cop_error_m=referee.rms_cop_error_m("measured") if referee else math.nan,
