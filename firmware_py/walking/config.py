@@ -70,8 +70,10 @@ class SwingConfig:
     """The swing foot (:mod:`~firmware_py.walking.swing`).
 
     Attributes:
-        height_m: apex of the sole above the higher of lift-off and touchdown [m]; 0.05-0.08
-            clears the 0.05 m bricks' edges with margin.
+        height_m: apex of the sole above the higher of lift-off and touchdown [m]. The higher
+            it is, the more the knee folds and the faster it turns: at 0.06 m and a 0.6 s
+            swing of the 0.30 m stride the knee peaks at 6.5 rad/s, twice an H54's no-load
+            speed; the whole stack walks at 0.04 m (``tools.sim_walk.config.SWING_HEIGHT_M``).
         landing_clearance_m: the path ends this far above the brick top [m]; from there the
             press (below) lowers the sole at ``press_speed_m_s`` until the F/T sees contact. A
             few millimetres absorb a support height known only to the estimate's accuracy:

@@ -163,12 +163,16 @@ def test_a_file_reaches_the_walking_controller_end_to_end(
 
     path = write(tmp_path, f"[walking]\nsettle_s = {SimWalkConfig().walking.settle_s + 0.2}\n")
     delay = first_touchdown("--config", str(path)) - first_touchdown()
-    assert delay == pytest.approx(0.2, abs=0.011)
+    # The touchdown is the F/T's contact after the press: a few cycles either way.
+    assert delay == pytest.approx(0.2, abs=0.025)
 
 
-def test_the_motors_speed_torque_line_is_switched_on_from_the_file(tmp_path: Path) -> None:
-    """``[sim.device] speed_torque_limit`` reaches every emulated motor and the summary."""
-    path = write(tmp_path, "[sim.device]\nspeed_torque_limit = true\n")
+@pytest.mark.parametrize("on", [False, True])
+def test_the_motors_speed_torque_line_is_switched_from_the_file(tmp_path: Path, on: bool) -> None:
+    """``[sim.device] speed_torque_limit`` reaches every emulated motor and the summary (the
+    walk's default has it on)."""
+    assert SimWalkConfig().sim.device.speed_torque_limit
+    path = write(tmp_path, f"[sim.device]\nspeed_torque_limit = {str(on).lower()}\n")
     config = dataclasses.replace(with_config_file(SimWalkConfig(), str(path)), telemetry=False,
                                  walking=dataclasses.replace(
                                      SimWalkConfig().walking,
@@ -182,7 +186,6 @@ def test_the_motors_speed_torque_line_is_switched_on_from_the_file(tmp_path: Pat
                            for chain in glue.sim.chains.values() for d in chain.devices)
 
     result = walk_run.run_sim_walk(config, on_cycle=look).result
-    assert limited and all(limited) and len(limited) == 20
-    assert result.motor_speed_torque_limit
-    assert "keep to their speed-torque line" in result.text()
-    assert not SimWalkConfig().sim.device.speed_torque_limit  # off by default
+    assert len(limited) == 20 and all(x == on for x in limited)
+    assert result.motor_speed_torque_limit == on
+    assert ("keep to their speed-torque line" in result.text()) == on

@@ -5,9 +5,10 @@ landing that throws the robot off its feet for more than a cycle per step on ave
 push forward at mid single support of step 3 survived with optimized timing by a shorter step,
 a backward pull by a longer one.
 
-On seeds 0-4 (the walk's default configuration, `tools.sim_walk.stages`), December 2026: both
-timing modes walk all 11 steps on every seed, every landing within 14.1 mm of its brick, 1-11
-unloaded cycles a walk (14-31 with the press at 0.2 m/s from 5 mm). These tests run seed 0.
+On seeds 0-4 (the walk's default configuration, `tools.sim_walk.config`: the emulated motors on
+their speed-torque line, a 4 cm swing apex), December 2026: both timing modes walk all 11 steps
+on every seed, every landing within 17.7 mm of its brick, 0-6 unloaded cycles a walk. These
+tests run seed 0.
 """
 
 from __future__ import annotations
@@ -40,6 +41,7 @@ def test_eleven_steps_on_the_bricks_through_the_whole_stack(timing: Timing) -> N
     assert r.steps_taken == 11 and len(r.landing_errors_m) == 11
     assert r.max_landing_error_m < LANDING_TOLERANCE_M
     assert r.unloaded_cycles <= MAX_UNLOADED_CYCLES
+    assert r.motor_speed_torque_limit  # on motors that keep to their speed-torque line
 
 
 @pytest.mark.slow
