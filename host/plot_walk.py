@@ -41,7 +41,8 @@ def top_view(recording: Recording, labels: RobotLabels) -> Figure:
     for i, push in enumerate(push_events(r, recording.time_s)):
         ax.plot(push.com_x_m, push.com_y_m, marker="*", markersize=14, color="tab:orange",
                 linestyle="none", label="push detected" if i == 0 else None)
-        ax.annotate(f"push t={push.time_s:.2f} s\n|DCM err| {push.size_m:.3f} m",
+        # Recording time (from the runtime's start), not the walk summary's (from the walk's).
+        ax.annotate(f"detected at {push.time_s:.2f} s (recording)\n|DCM err| {push.size_m:.3f} m",
                     (push.com_x_m, push.com_y_m), textcoords="offset points", xytext=(8, 12),
                     fontsize=8)  # fmt: skip
     ax.set_aspect("equal", adjustable="datalim")

@@ -86,3 +86,14 @@ def test_unusable_files_are_errors_naming_them(tmp_path: Path) -> None:
         load_recording(other)
     with pytest.raises(RecordingError, match="plots need at least 2"):
         make_plots(load_recording(write(tmp_path / "one.mcap", walk_records(1))), tmp_path)
+
+
+def test_the_top_view_marks_a_push_at_its_recording_time(tmp_path: Path) -> None:
+    from host.labels import robot_labels
+    from host.plot_walk import top_view
+
+    config = SyntheticWalkConfig(push_time_s=1.5)
+    recording = load_recording(write(tmp_path / "w.mcap", walk_records(1000, config)))
+    labels = robot_labels(len(recording.records["joint_position_rad"][0]), 3)
+    texts = [t.get_text() for t in top_view(recording, labels).axes[0].texts]
+    assert texts == ["detected at 1.50 s (recording)\n|DCM err| 0.040 m"]
