@@ -22,6 +22,9 @@
   carries Gaussian noise of ``current_noise_std_a`` [A]; with ``encoder_quantization`` the
   device's own loops and Present Position see the motor angle rounded to the model's
   resolution (off: the loops see the exact angle; the register is an integer either way).
+  The motors keep to their speed-torque line (``device``: :data:`ROBOT_MOTORS`, the supply
+  voltage against the back-EMF, :mod:`protocol.tables.speed_torque`): an H54 gives no torque
+  toward the motion past its 3.47 rad/s no-load speed, as on the robot.
 * ``noise`` switches every random error off at once: current and voltage noise of the motors,
   noise and bias of the IMU and F/T nodes (``SensorSuiteConfig.noiseless``).
 * Terrain and initial posture: ``"flat"`` ground, or the paper's ``"bricks"``
@@ -47,6 +50,8 @@ BaseHold = Literal["until_torque", "always", "never"]
 STEP_NS = 1_000_000
 DEFAULT_BAUD_BPS = 4_000_000
 DEFAULT_CURRENT_NOISE_A = 0.016
+#: Every motor's base DeviceConfig: the emulator's defaults with the speed-torque line on.
+ROBOT_MOTORS = DeviceConfig(speed_torque_limit=True)
 
 
 @dataclass(frozen=True)
@@ -74,7 +79,7 @@ class RobotSimConfig:
     initial_joint_noise_rad: float = 0.0
     gear_efficiency: float = 1.0
     hold_base: BaseHold = "until_torque"
-    device: DeviceConfig = field(default_factory=DeviceConfig)
+    device: DeviceConfig = ROBOT_MOTORS
     plant: PlantConfig = field(default_factory=PlantConfig)
 
     def __post_init__(self) -> None:

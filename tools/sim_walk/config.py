@@ -14,7 +14,6 @@ from dataclasses import dataclass, field
 
 from firmware_py.lipsim.config import Push, Timing
 from firmware_py.walking.config import WalkingConfig
-from sim_bus.dxl import DeviceConfig
 from sim_bus.plant import Terrain, brick_terrain, paper_footholds
 from sim_bus.robot import RobotSimConfig
 
@@ -30,14 +29,12 @@ LANDING_CLEARANCE_M = 0.003
 #: 3 mm it is 1-11, and the press takes 30 ms where it took 25.
 PRESS_SPEED_M_S = 0.1
 #: The swing apex above the brick in the whole stack [m] (SwingConfig.height_m, 0.06 by
-#: default): the emulated motors keep to their speed-torque line (:data:`MOTOR_DEVICE`), and
+#: default): the emulated motors keep to their speed-torque line
+#: (:data:`sim_bus.robot.config.ROBOT_MOTORS`), and
 #: with a 6 cm apex the swing knee asks 6.5 rad/s of an H54 whose no-load speed is 3.47 (fixed
 #: timing fell on seed 0, optimized landed 43 mm off); 4 cm (HRP-4's) walks seeds 0-4 in both
 #: modes with every landing within 17.7 mm and survives the 50 / 100 N pushes.
 SWING_HEIGHT_M = 0.04
-#: The emulated motors of the whole stack: as DeviceConfig's defaults, with the speed-torque
-#: line on (the real motors' supply voltage against their back-EMF).
-MOTOR_DEVICE = DeviceConfig(speed_torque_limit=True)
 
 
 def whole_stack_walking() -> WalkingConfig:
@@ -90,8 +87,7 @@ class SimWalkConfig:
         unloaded_force_fraction: a walking cycle counts as unloaded when the ground carries
             less than this fraction of the robot's weight on its feet (plant truth, the last
             physics step of the cycle): a landing that throws the robot up [-].
-        sim: the simulated robot (terrain is always the walk's bricks; the motors
-            :data:`MOTOR_DEVICE`).
+        sim: the simulated robot (terrain is always the walk's bricks).
         brick_height_m: height of the bricks [m].
         telemetry: capture every telemetry record (for the MCAP file and the plots).
         stop_after_s: if set, the operator stops the run this long after the runtime's
@@ -110,7 +106,7 @@ class SimWalkConfig:
     unloaded_force_fraction: float = 1.0 / 3.0
     sim: RobotSimConfig = field(
         default_factory=lambda: RobotSimConfig(initial_joint_noise_rad=INITIAL_JOINT_NOISE_RAD,
-                                               hold_base="always", device=MOTOR_DEVICE)
+                                               hold_base="always")
     )
     brick_height_m: float = BRICK_HEIGHT_M
     telemetry: bool = True
