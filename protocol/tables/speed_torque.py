@@ -24,7 +24,7 @@ from typing import Any
 from protocol.tables import _schema as s
 
 RPM_TO_RAD_S = 2.0 * math.pi / 60.0
-KEYS = frozenset({"no_load_speed_rpm", "continuous_speed_rpm", "continuous_torque_nm", "source"})
+REQUIRED = ("no_load_speed_rpm", "continuous_speed_rpm", "continuous_torque_nm")
 
 
 @dataclass(frozen=True)
@@ -63,9 +63,8 @@ class SpeedTorque:
 def parse_speed_torque(ctx: str, raw: Any) -> SpeedTorque:
     """A model's ``speed_torque`` table, checked (ConfigError naming ``ctx`` and the key)."""
     ctx = f"{ctx}: speed_torque"
-    s.check_keys(ctx, raw, KEYS - {"source"}, {"source"})
-    values = [s.get_float(ctx, raw, key) for key in
-              ("no_load_speed_rpm", "continuous_speed_rpm", "continuous_torque_nm")]
+    s.check_keys(ctx, raw, frozenset(REQUIRED), {"source"})
+    values = [s.get_float(ctx, raw, key) for key in REQUIRED]
     if values[1] >= values[0]:
         s.fail(ctx, f"continuous_speed_rpm {values[1]} must be below no_load_speed_rpm "
                     f"{values[0]}")

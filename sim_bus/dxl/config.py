@@ -24,9 +24,9 @@ this emulator makes by default and why:
 * ``speed_torque_limit`` — the supply voltage against the back-EMF: with it, the coil current
   is also kept inside the model's speed-torque line at the joint's speed
   (:mod:`protocol.tables.speed_torque`; an H54 gives no torque toward the motion past its
-  33 rpm no-load speed). Off by default: the emulated motors then give the commanded current
-  at any speed, as they always did (the walk's figures were measured so); a model without
-  the line in its table cannot be emulated with it on.
+  33 rpm no-load speed). Off in this default, because the bare emulator serves every model
+  and a model without the line in its table cannot be emulated with it on; the simulated
+  robot turns it on (:data:`sim_bus.robot.config.ROBOT_MOTORS`).
 """
 
 from __future__ import annotations

@@ -61,8 +61,8 @@ class MotorModel(MotorParameters):
         "_normals",
         "_present",
         "_present_base",
-    "_speed_gradient_a",
-    "_speed_no_load_rad_s",
+        "_speed_gradient_a",
+        "_speed_no_load_rad_s",
         "_torque_per_a",
         "a_scale",
         "config",
@@ -212,7 +212,9 @@ class MotorModel(MotorParameters):
         return not self._speed_gradient_a or self._speed_bounded(self.current_a) == self.current_a
 
     def _speed_bounded(self, current_a: float) -> float:
-        """``current_a`` [A] kept inside what the supply leaves at the joint's speed."""
+        """``current_a`` [A] kept inside what the supply leaves at the joint's speed (the
+        line's :meth:`~protocol.tables.speed_torque.SpeedTorque.torque_bounds_nm` over the
+        torque per ampere, on plain floats: it runs every step of every motor)."""
         w = self.joint.velocity()
         g, w0 = self._speed_gradient_a, self._speed_no_load_rad_s
         high, low = g * (w0 - w), -g * (w0 + w)

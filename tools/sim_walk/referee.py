@@ -15,7 +15,8 @@ After each cycle of the walk (:meth:`Referee.after_cycle`) it
 - counts the unloaded cycles: the ground carrying less than ``unloaded_force_fraction`` of
   the robot's weight on its feet (the plant's truth), a landing's bounce;
 - watches the joint speeds the robot measured against each motor's rated speed
-  (:class:`~tools.sim_walk.speed.JointSpeedWatch`): the emulated motors do not limit them;
+  (:class:`~tools.sim_walk.speed.JointSpeedWatch`; with their speed-torque line on, the
+  emulated motors brake past it, without it they do not limit speed at all);
 - calls a fall (the plant's truth): pelvis lower than ``fall_height_fraction`` of the LIP
   height above the support, trunk tilt past ``fall_tilt_deg``, or any link but a foot touching
   the terrain;

@@ -1,11 +1,13 @@
 """How fast the walk drives each joint, against its motor's rated speed.
 
-The emulated DYNAMIXEL PRO motors in current mode give the commanded torque at any speed (they
-model no back-EMF), so a walk can ask more speed than the real motor has: an H54's Velocity
-Limit is about 3.5 rad/s at the output, near its no-load speed, and the real motor's torque
-falls to zero there. The referee feeds this watch the joint velocities the robot measured
-every walking cycle; the summary reports the peak against the limit and how many cycles were
-above it, so that a walk which would not run on the robot says so.
+Without their speed-torque line (``DeviceConfig.speed_torque_limit``) the emulated DYNAMIXEL
+PRO motors give the commanded torque at any speed, so a walk can ask more speed than the real
+motor has: an H54's Velocity Limit is about 3.5 rad/s at the output, near its no-load speed,
+and the real motor's torque falls to zero there. With the line they brake past it, but the
+body can still carry a joint beyond its rating. The referee feeds this watch the joint
+velocities the robot measured every walking cycle; the summary reports the peak against the
+limit and how many cycles were above it, so that a walk which would not run on the robot says
+so.
 """
 
 from __future__ import annotations
