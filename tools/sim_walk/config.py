@@ -29,11 +29,11 @@ LANDING_CLEARANCE_M = 0.003
 #: 3 mm it is 1-11, and the press takes 30 ms where it took 25.
 PRESS_SPEED_M_S = 0.1
 #: The swing apex above the brick in the whole stack [m] (SwingConfig.height_m, 0.06 by
-#: default): the emulated motors keep to their speed-torque line
-#: (:data:`sim_bus.robot.config.ROBOT_MOTORS`), and
-#: with a 6 cm apex the swing knee asks 6.5 rad/s of an H54 whose no-load speed is 3.47 (fixed
-#: timing fell on seed 0, optimized landed 43 mm off); 4 cm (HRP-4's) walks seeds 0-4 in both
-#: modes with every landing within 17.7 mm and survives the 50 / 100 N pushes.
+#: default). The emulated motors keep to their speed-torque line
+#: (:data:`sim_bus.robot.config.ROBOT_MOTORS`), and with a 6 cm apex the swing knee asks
+#: 6.5 rad/s of an H54 whose no-load speed is 3.47 (fixed timing fell on seed 0, optimized
+#: landed 43 mm off); 4 cm (HRP-4's) walks seeds 0-4 in both modes with every landing within
+#: 17.7 mm and survives the 50 / 100 N pushes.
 SWING_HEIGHT_M = 0.04
 
 

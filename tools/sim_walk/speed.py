@@ -30,7 +30,6 @@ class JointSpeedWatch:
         self.names = tuple(names)
         self._inverse_limit = 1.0 / np.asarray(limits_rad_s, dtype=float)
         self._ratio = np.zeros(len(self.names))
-        self.limits_rad_s = tuple(float(v) for v in limits_rad_s)
         self.over_limit_cycles = 0
         self.peak_ratio = 0.0
         self.peak_speed_rad_s = 0.0
